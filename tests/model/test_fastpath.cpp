@@ -169,3 +169,22 @@ TEST(FastPath, QwenWidthShapeEqualsPerPair) {
   EXPECT_LE(compare(s, random_frame(15, 3, 4, 0.8), &p), 1e-4);
   EXPECT_GT(spread(p), 1e-4);
 }
+
+TEST(FastPath, TrackRelativeGeometryEqualsPerPairAndChangesTheScores) {
+  auto m = tiny_model(5);
+  ScorerOptions opt;
+  opt.threads = 2;
+  const auto f = random_frame(15, 6, 7, 0.8);
+  std::vector<float> absolute, relative;
+  {
+    NovaPairScorer s(m, kitti_split(), opt);
+    EXPECT_LE(compare(s, f, &absolute), 1e-4);
+  }
+  m->head->geometry_frame = GeometryFrame::TrackRelative;  // the scorer takes the frame from the model
+  NovaPairScorer s(m, kitti_split(), opt);
+  EXPECT_EQ(s.options().prompt.frame, GeometryFrame::TrackRelative);
+  EXPECT_LE(compare(s, f, &relative), 1e-4);
+  double diff = 0;
+  for (size_t i = 0; i < absolute.size(); ++i) diff = std::max(diff, double(std::abs(absolute[i] - relative[i])));
+  EXPECT_GT(diff, 1e-3) << "the geometry frame did not reach the encoder input";
+}

@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "nova/core/error.hpp"
+#include "nova/model/checkpoint.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_head.hpp"
 #include "nova/model/nova_head_lm.hpp"
@@ -80,6 +81,29 @@ TEST(NovaHead, GeoComponentsRoundTripAndShapeErrors) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(NovaHead, GeometryFrameTravelsInTheMetadata) {
+  NovaHead a(16), b(16);
+  const auto path = (fs::temp_directory_path() / ("nova_geo_frame_" + std::to_string(::getpid()) + ".safetensors")).string();
+  a->geometry_frame = GeometryFrame::TrackRelative;
+  save_nova_head(a, path);
+  EXPECT_EQ(SafetensorsFile::open(path).metadata().at("nova.geometry_frame"), "track_relative");
+  load_nova_head(b, path);
+  EXPECT_EQ(b->geometry_frame, GeometryFrame::TrackRelative);
+  // A file without the key (the release's) is the absolute frame.
+  save_parameters(*a, path, DType::F32, {{"format", "pt"}});
+  load_nova_head(b, path);
+  EXPECT_EQ(b->geometry_frame, GeometryFrame::Absolute);
+  save_parameters(*a, path, DType::F32, {{"format", "pt"}, {"nova.geometry_frame", "sideways"}});
+  try {
+    load_nova_head(b, path);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nova.geometry_frame: unknown geometry frame 'sideways'"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
 }
 
 TEST(NovaHead, ModelDirectoryRoundTrip) {

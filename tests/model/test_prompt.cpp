@@ -2,6 +2,10 @@
 // last-L rule, the geometry features of §1.3 and the text-geometry ablation.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "nova/core/error.hpp"
+
 #include "nova/model/prompt.hpp"
 
 using namespace nova;
@@ -75,6 +79,29 @@ TEST(Prompt, GeometryFeaturesInDesignOrder) {
   auto f = box_features(d);
   const float expected[9] = {1.2f, -0.2f, 0.05f, 4.0f, 2.0f, 1.5f, 12.0f, 0.25f, 0.75f};
   for (int i = 0; i < 9; ++i) EXPECT_FLOAT_EQ(f[i], expected[i]) << i;
+}
+
+TEST(Prompt, TrackRelativeFeaturesAreOffsetsFromTheNewestShownBox) {
+  PromptOptions opt;
+  opt.frame = GeometryFrame::TrackRelative;
+  std::vector<Detection> hist = {det(1, "car", 5.0), det(2, "car", 7.0), det(3, "car", 9.0), det(4, "car", 11.0)};
+  hist[3].box.yaw = 3.0;
+  Detection cand = det(5, "car", 12.5, 0.6);
+  cand.box.y = -1.0;
+  cand.box.yaw = -3.0;  // 0.28 rad from the anchor's 3.0 across the ±π seam
+  const auto f = prompt_box_features(hist, cand, opt);
+  ASSERT_EQ(f.size(), 4u);  // L = 3 shown history boxes + the candidate
+  // Oldest shown (x 7) relative to the anchor (x 11, the newest): -4 m; the anchor itself: 0.
+  EXPECT_FLOAT_EQ(f[0][0], -4.0f);
+  EXPECT_FLOAT_EQ(f[0][7], float(0.25 - 3.0));
+  for (int i : {0, 1, 2, 7}) EXPECT_FLOAT_EQ(f[2][i], 0.0f) << i;
+  const float expected[9] = {1.5f, 1.0f, 0.0f, 4.0f, 2.0f, 1.5f, 12.0f, float(2 * M_PI - 6.0), 0.6f};
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(f[3][i], expected[i], 1e-5) << i;
+  // Absolute (the release) is unchanged by the anchor argument.
+  const auto a = box_features(cand, GeometryFrame::Absolute, &hist[3]);
+  EXPECT_FLOAT_EQ(a[0], 1.25f);
+  EXPECT_EQ(parse_geometry_frame("track_relative", "x"), GeometryFrame::TrackRelative);
+  EXPECT_THROW(parse_geometry_frame("relative", "x"), Error);
 }
 
 TEST(Prompt, TextGeometryWritesNumbersInsteadOfBoxTokens) {

@@ -1,6 +1,7 @@
 #include "nova/model/nova_head.hpp"
 
 #include "nova/model/checkpoint.hpp"
+#include "nova/model/safetensors.hpp"
 
 namespace nova::model {
 namespace nn = torch::nn;
@@ -14,12 +15,21 @@ torch::Tensor NovaHeadImpl::encode(const torch::Tensor& features) { return geo_e
 
 torch::Tensor NovaHeadImpl::quality(const torch::Tensor& e) { return torch::sigmoid(score_head->forward(e)).squeeze(-1); }
 
+namespace {
+constexpr const char* kFrameKey = "nova.geometry_frame";
+}
+
 void load_nova_head(NovaHead& head, const std::string& path) {
   load_parameters(*head, {path}, LoadOptions{});
+  const SafetensorsFile file = SafetensorsFile::open(path);  // kept alive: metadata() is a reference into it
+  const auto& meta = file.metadata();
+  const auto it = meta.find(kFrameKey);
+  head->geometry_frame = it == meta.end() ? GeometryFrame::Absolute
+                                          : parse_geometry_frame(it->second, path + ": __metadata__." + kFrameKey);
 }
 
 void save_nova_head(NovaHead& head, const std::string& path) {
-  save_parameters(*head, path, DType::F32, {{"format", "pt"}});
+  save_parameters(*head, path, DType::F32, {{"format", "pt"}, {kFrameKey, to_string(head->geometry_frame)}});
 }
 
 }  // namespace nova::model

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include "nova/model/geo_encoder.hpp"
+#include "nova/model/prompt.hpp"
 
 namespace nova::model {
 
@@ -21,6 +22,9 @@ class NovaHeadImpl : public torch::nn::Module {
   // 0 Linear(d→256), 1 GELU, 2 Linear(256→1); sigmoid applied in quality().
   torch::nn::Sequential score_head{nullptr};
   int64_t d_model;
+  // Frame of the encoder's input features (prompt.hpp); saved as the file's
+  // __metadata__["nova.geometry_frame"]; files without it (the release's) are Absolute.
+  GeometryFrame geometry_frame = GeometryFrame::Absolute;
 };
 TORCH_MODULE(NovaHead);
 

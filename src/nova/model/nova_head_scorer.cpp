@@ -140,6 +140,7 @@ NovaPairScorer::NovaPairScorer(std::shared_ptr<NovaLm> model, ClassSplit split, 
   I.m = std::move(model);
   I.split = std::move(split);
   I.opt = options;
+  I.opt.prompt.frame = I.m->head->geometry_frame;  // the model's input definition, not a switch
   if (I.opt.max_candidates_per_row < 1 || I.opt.max_tokens_per_forward < 64)
     throw Error("lm scorer: max_candidates_per_row must be >= 1 and max_tokens_per_forward >= 64");
   set_torch_threads(I.opt.threads);
@@ -230,7 +231,8 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
     I.hist_ids[h] = I.m->tokenizer->encode(history_section(histories[h], I.split, I.opt.prompt));
     I.hist_feats[h].clear();
     if (box_mode)
-      for (const auto& d : shown_history(histories[h], I.opt.prompt)) I.hist_feats[h].push_back(box_features(d));
+      for (const auto& d : shown_history(histories[h], I.opt.prompt))
+        I.hist_feats[h].push_back(box_features(d, I.opt.prompt.frame, geometry_anchor(histories[h], I.opt.prompt)));
   }
   I.cand_ids.assign(pairs.size(), nullptr);
   if (!box_mode) I.cand_text_ids.resize(pairs.size());
@@ -309,7 +311,8 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
           allow(b, o + j, nh + o, nh + o + j + 1);  // its own block, causally
         }
         if (box_mode) {
-          const auto f = box_features(candidates[pairs[pair].candidate]);
+          const auto f = box_features(candidates[pairs[pair].candidate], I.opt.prompt.frame,
+                                      geometry_anchor(histories[pairs[pair].history], I.opt.prompt));
           size_t u = 0;
           I.add_slots(cid, b * R + o, &f, 1, u);
           if (u != 1) throw Error("candidate prompt must hold exactly one <box> token");

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "nova/core/angle.hpp"
 #include "nova/core/error.hpp"
 
 namespace nova::model {
@@ -24,10 +25,33 @@ std::string shown_label(const Detection& d, const ClassSplit& split, const Promp
 
 }  // namespace
 
+const char* to_string(GeometryFrame f) { return f == GeometryFrame::Absolute ? "absolute" : "track_relative"; }
+
+GeometryFrame parse_geometry_frame(const std::string& text, const std::string& where) {
+  if (text == "absolute") return GeometryFrame::Absolute;
+  if (text == "track_relative") return GeometryFrame::TrackRelative;
+  throw Error(where + ": unknown geometry frame '" + text + "' (absolute, track_relative)");
+}
+
 std::array<float, kBoxFeatures> box_features(const Detection& d) {
   const Box3D& b = d.box;
   return {float(b.x / 10), float(b.y / 10), float(b.z / 10), float(b.l),   float(b.w),
           float(b.h),      float(b.l * b.w * b.h), float(b.yaw), float(d.score)};
+}
+
+std::array<float, kBoxFeatures> box_features(const Detection& d, GeometryFrame frame, const Detection* anchor) {
+  if (frame == GeometryFrame::Absolute) return box_features(d);
+  const Box3D& b = d.box;
+  const Box3D a = anchor ? anchor->box : Box3D{};
+  const double ayaw = anchor ? a.yaw : 0.0;
+  return {float(b.x - a.x), float(b.y - a.y), float(b.z - a.z), float(b.l), float(b.w), float(b.h),
+          float(b.l * b.w * b.h), float(wrap_angle(b.yaw - ayaw)), float(d.score)};
+}
+
+const Detection* geometry_anchor(std::span<const Detection> history, const PromptOptions& opt) {
+  if (opt.frame == GeometryFrame::Absolute) return nullptr;
+  auto shown = shown_history(history, opt);
+  return shown.empty() ? nullptr : &shown.back();
 }
 
 const std::string& prompt_header() {
@@ -69,8 +93,9 @@ std::vector<std::array<float, kBoxFeatures>> prompt_box_features(std::span<const
                                                                  const PromptOptions& opt) {
   std::vector<std::array<float, kBoxFeatures>> out;
   if (opt.geometry != GeometryMode::BoxToken) return out;
-  for (const auto& d : shown_history(history, opt)) out.push_back(box_features(d));
-  out.push_back(box_features(candidate));
+  const Detection* anchor = geometry_anchor(history, opt);
+  for (const auto& d : shown_history(history, opt)) out.push_back(box_features(d, opt.frame, anchor));
+  out.push_back(box_features(candidate, opt.frame, anchor));
   return out;
 }
 

@@ -34,15 +34,34 @@ inline constexpr int kBoxFeatures = 9;
 // (the method), or the numbers written as text (the paper's "text geometry" ablation, Table III).
 enum class GeometryMode { BoxToken, Text };
 
+// The frame the Geometry Encoder's position and yaw features are in. A property of a trained
+// model (stored in its geo_components.safetensors metadata), not a free inference switch.
+enum class GeometryFrame {
+  Absolute,       // the release: absolute in the association frame, positions / 10 (DESIGN.md §1.3)
+  TrackRelative,  // ours: relative to the track's newest shown history box (the anchor), in metres,
+                  // yaw relative to the anchor's; the network compares offsets instead of having to
+                  // subtract two absolute embeddings, which a small model trained briefly does badly
+};
+const char* to_string(GeometryFrame f);
+// "absolute" / "track_relative"; throws nova::Error "<where>: unknown geometry frame ..." otherwise.
+GeometryFrame parse_geometry_frame(const std::string& text, const std::string& where);
+
 struct PromptOptions {
   int history_length = 3;  // L: the last L observations are shown, oldest first
   bool hybrid = true;      // Novel / unlisted labels shown as "Unknown"
   GeometryMode geometry = GeometryMode::BoxToken;
+  GeometryFrame frame = GeometryFrame::Absolute;
 };
 
 // Geometry Encoder input of one box (DESIGN.md §1.3), in this order:
 // [x/10, y/10, z/10, l, w, h, l·w·h, yaw, score] — metres, radians, detector score.
 std::array<float, kBoxFeatures> box_features(const Detection& d);
+// The same in `frame`: for TrackRelative and a non-null anchor,
+// [x−ax, y−ay, z−az, l, w, h, l·w·h, wrap(yaw−ayaw), score] (metres, radians in [−π, π));
+// TrackRelative without an anchor (an empty history) gives offsets from the origin.
+std::array<float, kBoxFeatures> box_features(const Detection& d, GeometryFrame frame, const Detection* anchor);
+// The anchor of a history for `opt.frame`: its newest shown box, or null (Absolute, or empty).
+const Detection* geometry_anchor(std::span<const Detection> history, const PromptOptions& opt);
 
 // "Task: 3D Association.\nHistory:\n"
 const std::string& prompt_header();

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "nova/model/prompt.hpp"
+
 namespace nova::train {
 
 // Where the boxes of a training pair come from.
@@ -36,6 +38,9 @@ struct MiningConfig {
   double jitter_size = 0.02;        // [m] σ on l, w, h
   double jitter_yaw = 0.02;         // [rad] σ on yaw
   bool hybrid_prompting = true;     // Novel / unlisted labels shown as "Unknown"
+  // Frame of the Geometry Encoder features (model/prompt.hpp): absolute is the release's;
+  // track_relative is ours. Saved with the model, so inference uses what training used.
+  model::GeometryFrame geometry_frame = model::GeometryFrame::Absolute;
   double gt_score = 1.0;            // detector score given to ground-truth boxes (BoxSource::GroundTruth)
   uint64_t seed = 0;
 };

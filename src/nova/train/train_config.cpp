@@ -58,7 +58,7 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
   const std::string sec = "train";
   check_known_keys(n, path, sec,
                    {"seed", "source", "detector", "match", "history_length", "max_history_gap", "ratios", "hard_k",
-                    "local_radius", "jitter", "hybrid_prompting", "gt_score", "train_sequences", "val_sequences",
+                    "local_radius", "jitter", "hybrid_prompting", "geometry_frame", "gt_score", "train_sequences", "val_sequences",
                     "val_samples", "lora", "scratch"});
   MiningConfig& m = c.mining;
   int seed = 0;
@@ -112,6 +112,11 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
       if (!(v >= 0)) throw Error(path + ": train.jitter: σ must be >= 0");
   }
   read_optional(n, "hybrid_prompting", m.hybrid_prompting, path, sec);
+  if (n["geometry_frame"]) {
+    std::string f;
+    read_optional(n, "geometry_frame", f, path, sec);
+    m.geometry_frame = model::parse_geometry_frame(f, path + ": train.geometry_frame");
+  }
   read_optional(n, "gt_score", m.gt_score, path, sec);
   read_optional(n, "train_sequences", c.train_sequences, path, sec);
   read_optional(n, "val_sequences", c.val_sequences, path, sec);
@@ -165,6 +170,7 @@ nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
   j["local_radius"] = m.local_radius;
   j["jitter"] = {{"centre", m.jitter_centre}, {"size", m.jitter_size}, {"yaw", m.jitter_yaw}};
   j["hybrid_prompting"] = m.hybrid_prompting;
+  j["geometry_frame"] = model::to_string(m.geometry_frame);
   j["gt_score"] = m.gt_score;
   j["train_sequences"] = c.train_sequences;
   j["val_sequences"] = c.val_sequences;

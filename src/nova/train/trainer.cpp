@@ -165,6 +165,11 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
   model::PromptOptions popt;
   popt.history_length = config.mining.history_length;
   popt.hybrid = config.mining.hybrid_prompting;
+  popt.frame = config.mining.geometry_frame;
+  if (m->head->geometry_frame != popt.frame && m->head->geometry_frame != model::GeometryFrame::Absolute)
+    throw Error(options.init_dir + ": model was trained with geometry frame " + model::to_string(m->head->geometry_frame) +
+                ", the preset asks for " + model::to_string(popt.frame) + " (train.geometry_frame)");
+  m->head->geometry_frame = popt.frame;  // saved with the model's geo_components
 
   nlohmann::json cfg_json = train_config_json(config, options.method);
   cfg_json["init"] = options.init_label.empty() ? options.init_dir : options.init_label;
