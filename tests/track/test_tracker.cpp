@@ -371,3 +371,32 @@ TEST(Tracker, ConfirmScoreConfirmsAHighScoringBirthAtOnce) {
   EXPECT_TRUE(t2.step(frame(1, {det(0.1, "car", 1.0), det(10.1, "car", 5.0)})).empty());
   EXPECT_EQ(ids(t2.step(frame(2, {det(0.2, "car", 1.0), det(10.2, "car", 1.0)}))), (std::vector<int>{1, 2}));
 }
+
+TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
+  // A track moving +1 m/frame: with report: state a lost frame reports the constant-velocity
+  // prediction (moved on), not the stale last detection; a matched frame reports the posterior,
+  // which lies between the prediction and the detection.
+  TestScorer s;
+  TrackerConfig c = base_config();
+  c.defaults.max_age = 2;
+  c.defaults.emit_lost = true;
+  c.motion = MotionModel::ConstantVelocity;
+  c.report_state = true;
+  Tracker t(c, s);
+  t.begin_sequence("seq");
+  std::vector<TrackedObject> out;
+  for (int f = 0; f < 6; ++f) out = t.step(frame(f, {det(1.0 * f)}));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].det.box.x, 5.0, 0.2);   // posterior ≈ the detection after a steady run
+  out = t.step(frame(6, {}));                 // missed
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].det.box.x, 6.0, 0.3);   // predicted on, not the last detection's 5.0
+  EXPECT_GT(out[0].det.box.x, 5.5);
+  c.report_state = false;  // the release: the last matched detection
+  Tracker t2(c, s);
+  t2.begin_sequence("seq");
+  for (int f = 0; f < 6; ++f) t2.step(frame(f, {det(1.0 * f)}));
+  out = t2.step(frame(6, {}));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
+}

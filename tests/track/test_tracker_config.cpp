@@ -106,3 +106,11 @@ TEST(TrackerConfig, ReportedScoreAndConfirmationKeys) {
   EXPECT_NE(s.find("score: mean"), std::string::npos);
   EXPECT_NE(s.find("confirm_score: 5"), std::string::npos);
 }
+
+TEST(TrackerConfig, ReportStateNeedsTheMotionModel) {
+  EXPECT_FALSE(parse("motion: constant_velocity").report_state);
+  EXPECT_TRUE(parse("motion: constant_velocity\nreport: state").report_state);
+  EXPECT_NE(error_of("report: state").find("tracker.report: state needs motion: constant_velocity"), std::string::npos);
+  EXPECT_NE(error_of("motion: constant_velocity\nreport: posterior").find("expected detection or state"),
+            std::string::npos);
+}

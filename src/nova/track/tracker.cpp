@@ -243,7 +243,8 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     o.track_id = t.id;
     o.det = t.last;
     o.det.frame = frame.index;
-    o.det.box = scorer_.report_box(t);
+    // A lost track's last detection is stale; the motion state has moved on with the object.
+    o.det.box = config_.report_state ? motion_[t.slot].box() : scorer_.report_box(t);
     o.det.score = reported_score(cc, t);
     if (t.misses > 0 && cc.lost_score) o.det.score = *cc.lost_score;
     out_.push_back(std::move(o));

@@ -166,7 +166,7 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
                           TrackerConfig& config) {
   if (!node || node.IsNull()) return;
   std::vector<std::string> allowed = {"history", "class_gate", "rule", "distance_weight", "motion",
-                                      "warmup_output", "classes"};
+                                      "report", "warmup_output", "classes"};
   allowed.insert(allowed.end(), kClassKeys.begin(), kClassKeys.end());
   check_known_keys(node, path, where, allowed);
 
@@ -188,6 +188,14 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
     else if (s == "constant_velocity") config.motion = MotionModel::ConstantVelocity;
     else throw key_error(path, where, "motion", "expected none or constant_velocity, got '" + s + "'");
   }
+  if (node["report"]) {
+    const std::string s = read_string(node["report"], path, where, "report");
+    if (s == "detection") config.report_state = false;
+    else if (s == "state") config.report_state = true;
+    else throw key_error(path, where, "report", "expected detection or state, got '" + s + "'");
+  }
+  if (config.report_state && config.motion != MotionModel::ConstantVelocity)
+    throw key_error(path, where, "report", "state needs motion: constant_velocity (there is no state to report)");
   if (node["warmup_output"]) config.warmup_output = read_bool(node["warmup_output"], path, where, "warmup_output");
   // Top-level class keys set the defaults and override every class set by an earlier layer.
   apply_class_keys(node, path, where, config.defaults);
@@ -219,6 +227,7 @@ std::string format_tracker_config(const TrackerConfig& c) {
   o << "  rule: " << to_string(c.rule) << "\n";
   o << "  distance_weight: " << c.distance_weight << "\n";
   o << "  motion: " << to_string(c.motion) << "\n";
+  o << "  report: " << (c.report_state ? "state" : "detection") << "\n";
   o << "  warmup_output: " << (c.warmup_output ? "true" : "false") << "\n";
   format_class(o, c.defaults, "  ");
   if (!c.classes.empty()) {

@@ -11,6 +11,9 @@
 //     distance_weight: 0.1       # w in cost = (1 - p) + w * distance [1/m]
 //     motion: none               # none: gate/measure distances from the last box (the release);
 //                                # constant_velocity: from a CV Kalman prediction (our extension)
+//     report: detection          # box written per track: the scorer's (the last matched detection);
+//                                # state (needs constant_velocity): the Kalman posterior when
+//                                # matched, its prediction when lost (our extension, as AB3DMOT)
 //     yes_threshold: 0.42
 //     detection_threshold: 0.1   # detections below are ignored (score units of the detector)
 //     birth_threshold: 0.1       # unmatched detections at or above start tracks
@@ -78,6 +81,7 @@ struct TrackerConfig {
   FeasibilityRule rule = FeasibilityRule::YesThresholdBefore;
   double distance_weight = 0.0;         // [1/m]
   MotionModel motion = MotionModel::None;
+  bool report_state = false;            // report the CV Kalman state instead of the scorer's box
   bool warmup_output = false;
   ClassTrackerConfig defaults;
   std::map<std::string, ClassTrackerConfig> classes;  // full per-class settings (defaults + overrides)
