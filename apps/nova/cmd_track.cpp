@@ -2,7 +2,6 @@
 // chosen PairScorer (scorer registry, nova/assoc/scorer_registry.hpp), writes the format's results.
 #include <chrono>
 #include <cstdio>
-#include <sstream>
 
 #include "cli.hpp"
 #include "nova/assoc/scorer_registry.hpp"
@@ -12,19 +11,6 @@
 #include "nova/track/tracker.hpp"
 
 namespace {
-
-// "--scorer-opt a=1,b=2" → {a: 1, b: 2}.
-void parse_scorer_opts(const std::string& s, std::map<std::string, std::string>& out) {
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw nova::Error("nova track: --scorer-opt: expected key=value, got '" + item + "'");
-    out[item.substr(0, eq)] = item.substr(eq + 1);
-  }
-}
 
 int run_track(int argc, char** argv) {
   nova::cli::Args args("track", "Track every sequence of a dataset and write the results in its format.");
@@ -47,7 +33,7 @@ int run_track(int argc, char** argv) {
   nova::ScorerContext ctx{preset, {}};
   for (const char* k : {"model", "adapter"})
     if (args.has(k)) ctx.options[k] = args.get(k);
-  if (args.has("scorer-opt")) parse_scorer_opts(args.get("scorer-opt"), ctx.options);
+  if (args.has("scorer-opt")) nova::parse_scorer_options(args.get("scorer-opt"), "nova track: --scorer-opt", ctx.options);
   nova::ScorerSetup setup = nova::make_scorer(args.get("scorer"), ctx);
 
   // Read (and validate) all input before printing anything, so bad input gets one line of error.

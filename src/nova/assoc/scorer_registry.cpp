@@ -1,5 +1,7 @@
 #include "nova/assoc/scorer_registry.hpp"
 
+#include <sstream>
+
 #include "nova/assoc/kinematic_scorer.hpp"
 #include "nova/core/error.hpp"
 
@@ -49,6 +51,17 @@ void check_class_names(const DatasetPreset& preset, const YAML::Node& classes, c
 }
 
 }  // namespace
+
+void parse_scorer_options(const std::string& text, const std::string& where, std::map<std::string, std::string>& out) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(where + ": expected key=value, got '" + item + "'");
+    out[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+}
 
 TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std::string& scorer_section) {
   const YAML::Node base = preset.section("tracker");

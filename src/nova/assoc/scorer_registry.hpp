@@ -53,6 +53,10 @@ void register_scorer(const std::string& name, ScorerFactory factory);
 // Throws nova::Error listing the known scorers when `name` is not one.
 ScorerSetup make_scorer(const std::string& name, const ScorerContext& context);
 
+// "a=1,b=2" → {a: 1, b: 2} added to `out` (later keys win); `where` prefixes errors
+// ("nova track: --scorer-opt: expected key=value, got 'x'").
+void parse_scorer_options(const std::string& text, const std::string& where, std::map<std::string, std::string>& out);
+
 // The preset's `tracker:` section with `<scorer_section>.tracker:` applied on top.
 TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std::string& scorer_section);
 

@@ -1,0 +1,115 @@
+// `nova bench track`: frames/s of the full tracker loop (gating, scoring, assignment, lifecycle)
+// with a registered scorer — by default the LM scorer with the bundled model — over a dataset's
+// sequences, I/O excluded. Two variants run in the same process on the same scorer object:
+//   * the preset's effective settings for that scorer (`tracker:` with `<scorer>.tracker:` on top;
+//     for configs/kitti.yaml's lm that is the motion-gated setting), timed over every frame;
+//   * the baseline: the preset's plain `tracker:` section (for KITTI the NOVA release's settings:
+//     no distance gate, no class gate, so every track–detection pair is scored), timed over at
+//     most --baseline-seconds of frames, because it is far slower.
+// It prints frames/s, pairs scored per frame, the ratio to the baseline and to the 10 Hz-sensor
+// target of 30 frames/s.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "nova/assoc/scorer_registry.hpp"
+#include "nova/data/dataset_format.hpp"
+#include "nova/track/tracker.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct TrackTiming {
+  double seconds = 0;
+  long frames = 0;
+  long pairs = 0;  // pairs the scorer was asked for (gated pairs)
+  double fps() const { return seconds > 0 ? frames / seconds : 0; }
+  double pairs_per_frame() const { return frames > 0 ? static_cast<double>(pairs) / frames : 0; }
+};
+
+// Steps every frame of every sequence in order; stops early (at a frame boundary) once
+// `max_seconds` have passed, when that is > 0.
+TrackTiming time_frames(nova::PairScorer& scorer, const nova::TrackerConfig& cfg,
+                        const std::vector<nova::Sequence>& seqs, double max_seconds, long& checksum) {
+  nova::Tracker tracker(cfg, scorer);
+  TrackTiming t;
+  const auto start = Clock::now();
+  for (const auto& s : seqs) {
+    tracker.begin_sequence(s.name);
+    for (const auto& f : s.frames) {
+      checksum += static_cast<long>(tracker.step(f).size());
+      ++t.frames;
+      t.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      if (max_seconds > 0 && t.seconds >= max_seconds) break;
+    }
+    if (max_seconds > 0 && t.seconds >= max_seconds) break;
+  }
+  t.pairs = tracker.run_stats().gated_pairs;
+  return t;
+}
+
+int run_bench_track(int argc, char** argv) {
+  nova::cli::Args args("bench track",
+                       "Tracker frames/s with a scorer (default: the LM scorer and the bundled model), I/O excluded, "
+                       "against the preset's plain tracker: settings in the same run.");
+  args.option("data", "DIR", "dataset folder, e.g. ../shared/data/kitti-tracking-train", std::nullopt, true)
+      .option("config", "YAML", "dataset preset", "configs/kitti.yaml")
+      .option("detector", "NAME", "detector", "pointrcnn")
+      .option("scorer", "NAME", "pair scorer", "lm")
+      .option("model", "DIR", "model directory (LM scorer; default: the preset's lm.model)", "")
+      .option("scorer-opt", "K=V,...", "extra scorer options, e.g. threads=1", "")
+      .option("baseline-seconds", "S", "time budget of the baseline run (0 = skip it)", "20")
+      .option("target", "FPS", "frames/s target", "30");
+  if (!args.parse(argc, argv)) return 0;
+
+  const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
+  auto format = nova::make_dataset_format(preset.dataset);
+  nova::DatasetReadOptions ro;
+  ro.detector = args.get("detector");
+  ro.load_labels = false;
+  const auto sequences = format->read(args.get("data"), preset, ro);
+  long n_frames = 0, n_dets = 0;
+  for (const auto& s : sequences) {
+    n_frames += static_cast<long>(s.frames.size());
+    for (const auto& f : s.frames) n_dets += static_cast<long>(f.detections.size());
+  }
+
+  nova::ScorerContext ctx{preset, {}};
+  nova::parse_scorer_options(args.get("scorer-opt"), "nova bench track: --scorer-opt", ctx.options);
+  if (!args.get("model").empty()) ctx.options["model"] = args.get("model");
+  const std::string scorer_name = args.get("scorer");
+  nova::ScorerSetup setup = nova::make_scorer(scorer_name, ctx);
+  std::printf("nova bench track: scorer %s, %zu sequences, %ld frames, %ld detections (%.1f per frame)\n",
+              scorer_name.c_str(), sequences.size(), n_frames, n_dets,
+              n_frames ? static_cast<double>(n_dets) / n_frames : 0.0);
+  std::fflush(stdout);
+
+  long checksum = 0;
+  const TrackTiming main_run = time_frames(*setup.scorer, setup.tracker, sequences, 0, checksum);
+  std::printf("  %-52s %8.1f frames/s  %7.1f pairs/frame  (%ld frames, %.2f s)\n",
+              ("preset settings (tracker: + " + scorer_name + ".tracker:)").c_str(), main_run.fps(),
+              main_run.pairs_per_frame(), main_run.frames, main_run.seconds);
+  std::fflush(stdout);
+
+  const double base_s = args.get_double("baseline-seconds");
+  if (base_s > 0) {
+    // The plain `tracker:` section: the section name below names no preset section.
+    const nova::TrackerConfig base_cfg = nova::tracker_config_from_preset(preset, "tracker-only");
+    const TrackTiming base = time_frames(*setup.scorer, base_cfg, sequences, base_s, checksum);
+    std::printf("  %-52s %8.1f frames/s  %7.1f pairs/frame  (%ld frames, %.2f s)\n",
+                "baseline: plain tracker: section", base.fps(), base.pairs_per_frame(), base.frames, base.seconds);
+    std::printf("  ratio preset / baseline: %.2fx\n", base.fps() > 0 ? main_run.fps() / base.fps() : 0.0);
+  }
+  const double target = args.get_double("target");
+  std::printf("  ratio preset / %.0f frames/s target: %.2fx\n", target, main_run.fps() / target);
+  std::printf("  (checksum %ld)\n", checksum);
+  return 0;
+}
+
+}  // namespace
+
+NOVA_SUBCOMMAND("bench", "track", "tracker frames/s with a scorer (default lm), vs the plain tracker: settings",
+                run_bench_track);
