@@ -110,6 +110,8 @@ train:
   hard_k: 3
   jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
   hybrid_prompting: true     # pedestrian (Novel) trained as Unknown
+  geometry_frame: absolute   # the release; track_relative (ours) learns pairs far better but tracked no
+                             # better here (docs/lm_tracking.md)
   train_sequences: ["0000", "0002", "0003", "0004", "0005", "0007", "0009"]
   val_sequences: ["0011", "0017", "0020"]
   val_samples: 2000
