@@ -74,7 +74,8 @@ lm:
   hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
   geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
   bf16: false                # fp32 reference; true = bf16 autocast (oneDNN)
-  threads: 0                 # torch threads, 0 = all cores
+  threads: 1                 # torch threads (0 = all cores): the tiny model gains little from a 2nd thread,
+                             # and spinning OpenMP threads collapse (~1 frame/s) when the cores are shared
   max_tokens_per_forward: 6144
   max_candidates_per_row: 48
 
