@@ -191,10 +191,29 @@ TEST(ScorerRegistry, KittiPresetGivesTheKinematicBaseline) {
   EXPECT_LT(setup.tracker.for_class("pedestrian").detection_threshold, -1e100);  // no score filter
   EXPECT_DOUBLE_EQ(*setup.scorer->yes_threshold("car"), 0.4);
   EXPECT_NE(setup.description.find("giou_3d"), std::string::npos);
-  // The release (LM) settings of the same preset are untouched by the kinematic overrides.
+  // The release (LM) settings of the preset's plain tracker: section are untouched by the
+  // kinematic overrides; lm.tracker: puts the motion-gated association on top of them.
+  const TrackerConfig plain = tracker_config_from_preset(preset, "no-such-section");
+  EXPECT_DOUBLE_EQ(plain.for_class("pedestrian").detection_threshold, 0.06);
+  EXPECT_DOUBLE_EQ(plain.for_class("car").yes_threshold, 0.42);
+  EXPECT_FALSE(plain.class_gate);
   const TrackerConfig lm = tracker_config_from_preset(preset, "lm");
-  EXPECT_DOUBLE_EQ(lm.for_class("pedestrian").detection_threshold, 0.06);
-  EXPECT_DOUBLE_EQ(lm.for_class("car").yes_threshold, 0.42);
+  EXPECT_TRUE(lm.class_gate);
+  EXPECT_EQ(lm.motion, MotionModel::ConstantVelocity);
+  EXPECT_TRUE(lm.report_state);
+  EXPECT_DOUBLE_EQ(lm.for_class("car").yes_threshold, 0.05);
+  EXPECT_DOUBLE_EQ(*lm.for_class("pedestrian").gate, 2.0);
+  EXPECT_DOUBLE_EQ(lm.distance_weight, 0.3);
+  // The faithful preset leaves the release's settings as they are.
+  const DatasetPreset release = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_nova_release.yaml");
+  const TrackerConfig rel = tracker_config_from_preset(release, "lm");
+  EXPECT_FALSE(rel.class_gate);
+  EXPECT_EQ(rel.motion, MotionModel::None);
+  EXPECT_FALSE(rel.report_state);
+  EXPECT_DOUBLE_EQ(rel.for_class("pedestrian").detection_threshold, 0.06);
+  EXPECT_DOUBLE_EQ(rel.for_class("car").yes_threshold, 0.42);
+  EXPECT_FALSE(rel.for_class("car").gate.has_value());
+  EXPECT_DOUBLE_EQ(rel.distance_weight, 0.1);
 }
 
 TEST(ScorerRegistry, PresetErrorsNameFileAndKey) {
