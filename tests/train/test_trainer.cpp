@@ -151,6 +151,59 @@ TEST(Trainer, LossFallsWhenOverfittingATinySet) {
   EXPECT_FALSE(fs::exists(out.str(".export.tmp")));
 }
 
+TEST(Trainer, LoraOnAPretrainedModelFreezesTheBaseAndExportsAPeftAdapter) {
+  // DESIGN.md §1.4: base frozen, LoRA on q/k/v/o; embeddings, LM head, encoder and head train.
+  TrainConfig c = tiny_config();
+  c.lora_r = 4;
+  c.lora_alpha = 8;
+  c.lora_optim.lr_lm = c.lora_optim.lr_head = 5e-3;
+  c.lora_optim.batch = 4;
+  c.lora_optim.accumulation = 2;
+  c.lora_optim.epochs = 2;
+  TempDir out("lora");
+  TrainerOptions o = tiny_options(tiny_model_dir(), out.str());
+  o.method = TrainMethod::Lora;
+  const TrainResult r = train_model(c, kitti_split(), {scene(4, 9)}, {}, o);
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.global_step, 8);  // 32 anchors → 4 steps of 8 per epoch
+  const auto before = read_all(tiny_model_dir() + "/model.safetensors"), after = read_all(out.str("model.safetensors"));
+  int frozen = 0, trained = 0;
+  for (const auto& [name, t] : before) {
+    ASSERT_TRUE(after.count(name)) << name;
+    if (name == "model.embed_tokens.weight" || name == "lm_head.weight") {
+      EXPECT_FALSE(torch::equal(t, after.at(name))) << name << " should train";
+      ++trained;
+    } else {
+      EXPECT_TRUE(torch::equal(t, after.at(name))) << name << " should stay frozen";
+      ++frozen;
+    }
+  }
+  EXPECT_GE(trained, 1);
+  EXPECT_GT(frozen, 5);
+  // A PEFT-layout adapter whose B matrices (initialised to zero) have moved.
+  ASSERT_TRUE(fs::exists(out.str("adapter_config.json")));
+  const auto adapter = read_all(out.str("adapter_model.safetensors"));
+  int lora_b = 0;
+  for (const auto& [name, t] : adapter) {
+    if (name.find("lora_B") == std::string::npos) continue;
+    ++lora_b;
+    EXPECT_GT(t.abs().max().item<float>(), 0.0f) << name;
+  }
+  EXPECT_EQ(lora_b, 4);  // q, k, v, o of the one layer
+  const auto geo_before = read_all(tiny_model_dir() + "/geo_components.safetensors");
+  const auto geo_after = read_all(out.str("geo_components.safetensors"));
+  EXPECT_FALSE(torch::equal(geo_before.at("geo_encoder.mlp.0.weight"), geo_after.at("geo_encoder.mlp.0.weight")));
+  // The exported base + adapter scores differently from the base alone: the adapter is used.
+  SampleMiner miner({scene(3, 8)}, kitti_split(), MiningConfig{});
+  const auto pairs = first_samples(miner, 4);
+  model::NovaPairScorer with(model::NovaLm::load(out.str(), out.str()), kitti_split(), model::ScorerOptions{});
+  model::NovaPairScorer without(model::NovaLm::load(out.str()), kitti_split(), model::ScorerOptions{});
+  double diff = 0;
+  for (const auto& s : pairs)
+    diff = std::max(diff, double(std::abs(with.score_one(s.history, s.candidate) - without.score_one(s.history, s.candidate))));
+  EXPECT_GT(diff, 1e-5);
+}
+
 TEST(Trainer, ResumeEndsAtTheSameWeightsAsAnUninterruptedRun) {
   const TrainConfig c = tiny_config();
   const std::vector<Sequence> data{scene(4, 9)};  // 32 anchors → 4 steps per epoch, 8 in all
