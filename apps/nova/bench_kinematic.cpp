@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_dataset.hpp"
 #include "cli.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/data/dataset_format.hpp"
@@ -57,15 +58,8 @@ int run_bench_kinematic(int argc, char** argv) {
 
   const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
   auto format = nova::make_dataset_format(preset.dataset);
-  nova::DatasetReadOptions ro;
-  ro.detector = args.get("detector");
-  ro.load_labels = false;
-  const auto sequences = format->read(args.get("data"), preset, ro);
-  long n_frames = 0, n_dets = 0;
-  for (const auto& s : sequences) {
-    n_frames += static_cast<long>(s.frames.size());
-    for (const auto& f : s.frames) n_dets += static_cast<long>(f.detections.size());
-  }
+  const nova::cli::BenchDataset data = nova::cli::read_bench_dataset(preset, args.get("data"), args.get("detector"));
+  const auto& sequences = data.sequences;
   const double min_s = args.get_double("min-seconds");
 
   nova::ScorerContext ctx{preset, {}};
@@ -77,7 +71,7 @@ int run_bench_kinematic(int argc, char** argv) {
   const Timing naive = time_tracker(setup, naive_cfg, sequences, min_s, checksum);
 
   std::printf("nova bench kinematic: %zu sequences, %ld frames, %ld detections (%.1f per frame), 1 thread\n",
-              sequences.size(), n_frames, n_dets, n_frames ? static_cast<double>(n_dets) / n_frames : 0.0);
+              sequences.size(), data.frames, data.detections, data.detections_per_frame());
   std::printf("  %-44s %10.0f frames/s  (%d passes, %.2f s)\n", "kinematic tracker (per-class association)",
               fast.fps(), fast.repeats, fast.seconds);
   std::printf("  %-44s %10.0f frames/s  (%d passes, %.2f s)\n", "baseline: all-pairs association (no class gate)",

@@ -5,7 +5,8 @@
 //     for configs/kitti.yaml's lm that is the motion-gated setting), timed over every frame;
 //   * the baseline: the preset's plain `tracker:` section (for KITTI the NOVA release's settings:
 //     no distance gate, no class gate, so every track–detection pair is scored), timed over at
-//     most --baseline-seconds of frames, because it is far slower.
+//     most --baseline-seconds, split evenly over the sequences (the first frames of each),
+//     because it is far slower.
 // It prints frames/s, pairs scored per frame, the ratio to the baseline and to the 10 Hz-sensor
 // target of 30 frames/s.
 #include <chrono>
@@ -13,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_dataset.hpp"
 #include "cli.hpp"
 #include "nova/assoc/scorer_registry.hpp"
-#include "nova/data/dataset_format.hpp"
 #include "nova/track/tracker.hpp"
 
 namespace {
@@ -30,22 +31,25 @@ struct TrackTiming {
   double pairs_per_frame() const { return frames > 0 ? static_cast<double>(pairs) / frames : 0; }
 };
 
-// Steps every frame of every sequence in order; stops early (at a frame boundary) once
-// `max_seconds` have passed, when that is > 0.
+// Steps every frame of every sequence in order. With `max_seconds` > 0 each sequence gets an equal
+// share of that budget and is cut at a frame boundary once its share is spent, so a slow baseline
+// still samples every sequence (the first frames of one sequence alone are not representative).
 TrackTiming time_frames(nova::PairScorer& scorer, const nova::TrackerConfig& cfg,
                         const std::vector<nova::Sequence>& seqs, double max_seconds, long& checksum) {
   nova::Tracker tracker(cfg, scorer);
   TrackTiming t;
-  const auto start = Clock::now();
+  const double share = seqs.empty() ? 0 : max_seconds / static_cast<double>(seqs.size());
   for (const auto& s : seqs) {
     tracker.begin_sequence(s.name);
+    const auto start = Clock::now();
+    double spent = 0;
     for (const auto& f : s.frames) {
       checksum += static_cast<long>(tracker.step(f).size());
       ++t.frames;
-      t.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-      if (max_seconds > 0 && t.seconds >= max_seconds) break;
+      spent = std::chrono::duration<double>(Clock::now() - start).count();
+      if (share > 0 && spent >= share) break;
     }
-    if (max_seconds > 0 && t.seconds >= max_seconds) break;
+    t.seconds += spent;
   }
   t.pairs = tracker.run_stats().gated_pairs;
   return t;
@@ -61,21 +65,13 @@ int run_bench_track(int argc, char** argv) {
       .option("scorer", "NAME", "pair scorer", "lm")
       .option("model", "DIR", "model directory (LM scorer; default: the preset's lm.model)", "")
       .option("scorer-opt", "K=V,...", "extra scorer options, e.g. threads=1", "")
-      .option("baseline-seconds", "S", "time budget of the baseline run (0 = skip it)", "20")
+      .option("baseline-seconds", "S", "time budget of the baseline run, split over the sequences (0 = skip it)", "30")
       .option("target", "FPS", "frames/s target", "30");
   if (!args.parse(argc, argv)) return 0;
 
   const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
-  auto format = nova::make_dataset_format(preset.dataset);
-  nova::DatasetReadOptions ro;
-  ro.detector = args.get("detector");
-  ro.load_labels = false;
-  const auto sequences = format->read(args.get("data"), preset, ro);
-  long n_frames = 0, n_dets = 0;
-  for (const auto& s : sequences) {
-    n_frames += static_cast<long>(s.frames.size());
-    for (const auto& f : s.frames) n_dets += static_cast<long>(f.detections.size());
-  }
+  const nova::cli::BenchDataset data = nova::cli::read_bench_dataset(preset, args.get("data"), args.get("detector"));
+  const auto& sequences = data.sequences;
 
   nova::ScorerContext ctx{preset, {}};
   nova::parse_scorer_options(args.get("scorer-opt"), "nova bench track: --scorer-opt", ctx.options);
@@ -83,8 +79,7 @@ int run_bench_track(int argc, char** argv) {
   const std::string scorer_name = args.get("scorer");
   nova::ScorerSetup setup = nova::make_scorer(scorer_name, ctx);
   std::printf("nova bench track: scorer %s, %zu sequences, %ld frames, %ld detections (%.1f per frame)\n",
-              scorer_name.c_str(), sequences.size(), n_frames, n_dets,
-              n_frames ? static_cast<double>(n_dets) / n_frames : 0.0);
+              scorer_name.c_str(), sequences.size(), data.frames, data.detections, data.detections_per_frame());
   std::fflush(stdout);
 
   long checksum = 0;
