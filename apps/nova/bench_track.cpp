@@ -63,8 +63,8 @@ int run_bench_track(int argc, char** argv) {
       .option("config", "YAML", "dataset preset", "configs/kitti.yaml")
       .option("detector", "NAME", "detector", "pointrcnn")
       .option("scorer", "NAME", "pair scorer", "lm")
-      .option("model", "DIR", "model directory (LM scorer; default: the preset's lm.model)", "")
-      .option("scorer-opt", "K=V,...", "extra scorer options, e.g. threads=1", "")
+      .option("model", "DIR", "model directory (LM scorer; default: the preset's lm.model)")
+      .option("scorer-opt", "K=V,...", "extra scorer options, e.g. threads=1")
       .option("baseline-seconds", "S", "time budget of the baseline run, split over the sequences (0 = skip it)", "30")
       .option("target", "FPS", "frames/s target", "30");
   if (!args.parse(argc, argv)) return 0;
@@ -74,8 +74,9 @@ int run_bench_track(int argc, char** argv) {
   const auto& sequences = data.sequences;
 
   nova::ScorerContext ctx{preset, {}};
-  nova::parse_scorer_options(args.get("scorer-opt"), "nova bench track: --scorer-opt", ctx.options);
-  if (!args.get("model").empty()) ctx.options["model"] = args.get("model");
+  if (args.has("scorer-opt"))
+    nova::parse_scorer_options(args.get("scorer-opt"), "nova bench track: --scorer-opt", ctx.options);
+  if (args.has("model")) ctx.options["model"] = args.get("model");
   const std::string scorer_name = args.get("scorer");
   nova::ScorerSetup setup = nova::make_scorer(scorer_name, ctx);
   std::printf("nova bench track: scorer %s, %zu sequences, %ld frames, %ld detections (%.1f per frame)\n",
