@@ -10,6 +10,7 @@
 #include "nova/core/iou.hpp"
 #include "nova/data/kitti_dataset.hpp"
 #include "nova/data/kitti_format.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 namespace fs = std::filesystem;
@@ -49,11 +50,7 @@ class TempDir {
   static inline int counter_ = 0;
 };
 
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"},
-                    {{"van", "car"}, {"truck", "car"}, {"tram", "car"}, {"person_sitting", "pedestrian"}},
-                    {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 std::string expect_error(const std::function<void()>& f) {
   try {

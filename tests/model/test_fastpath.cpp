@@ -11,16 +11,14 @@
 #include "nova/model/nova_head_lm.hpp"
 #include "nova/model/nova_head_scorer.hpp"
 #include "nova/model/tokenizer.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 using namespace nova::model;
 
 namespace {
 
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}, {"person_sitting", "pedestrian"}},
-                    {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 struct RandomFrame {
   std::vector<std::vector<Detection>> tracks;

@@ -16,15 +16,15 @@
 #include "nova/model/nova_head_scorer.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/tokenizer.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 using namespace nova::model;
 namespace fs = std::filesystem;
 
 namespace {
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}}, {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
+
 }  // namespace
 
 TEST(NovaHead, ReleaseKeyNamesAndShapes) {

@@ -7,16 +7,14 @@
 #include "nova/core/error.hpp"
 
 #include "nova/model/prompt.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 using namespace nova::model;
 
 namespace {
 
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}, {"person_sitting", "pedestrian"}},
-                    {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 Detection det(int frame, const std::string& label, double x = 1, double score = 0.9) {
   Detection d;

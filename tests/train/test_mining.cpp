@@ -12,16 +12,14 @@
 #include "nova/train/lr_schedule.hpp"
 #include "nova/train/pair_metrics.hpp"
 #include "nova/train/sample_miner.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 using namespace nova::train;
 
 namespace {
 
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}, {"person_sitting", "pedestrian"}},
-                    {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 GtObject gt_car(int frame, int id, double x, double y) {
   GtObject g;

@@ -9,13 +9,11 @@
 #include "nova/data/detection.hpp"
 #include "nova/train/scratch_model.hpp"
 #include "nova/train/train_config.hpp"
+#include "kitti_split_fixture.hpp"
 
 namespace nova::train::testing {
 
-inline ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}, {"person_sitting", "pedestrian"}},
-                    {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 // n cars in lanes 3 m apart moving +x 1 m/frame (lane 1 holds a pedestrian when n > 1), detections
 // = GT + 0.1 m, one clutter box per frame.

@@ -12,15 +12,14 @@
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_head_lm.hpp"
 #include "nova/model/tokenizer.hpp"
+#include "kitti_split_fixture.hpp"
 
 using namespace nova;
 namespace fs = std::filesystem;
 
 namespace {
 
-ClassSplit kitti_split() {
-  return ClassSplit({"car", "pedestrian", "cyclist"}, {{"van", "car"}}, {"car", "cyclist"}, {"pedestrian"});
-}
+using nova::testing::kitti_split;
 
 Detection det(int frame, const std::string& label, double x, double y) {
   Detection d;
