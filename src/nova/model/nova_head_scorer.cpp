@@ -230,9 +230,11 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
     if (I.group_begin[h] == I.group_begin[h + 1]) continue;
     I.hist_ids[h] = I.m->tokenizer->encode(history_section(histories[h], I.split, I.opt.prompt));
     I.hist_feats[h].clear();
-    if (box_mode)
+    if (box_mode) {
+      const Detection* anchor = geometry_anchor(histories[h], I.opt.prompt);
       for (const auto& d : shown_history(histories[h], I.opt.prompt))
-        I.hist_feats[h].push_back(box_features(d, I.opt.prompt.frame, geometry_anchor(histories[h], I.opt.prompt)));
+        I.hist_feats[h].push_back(box_features(d, I.opt.prompt.frame, anchor));
+    }
   }
   I.cand_ids.assign(pairs.size(), nullptr);
   if (!box_mode) I.cand_text_ids.resize(pairs.size());

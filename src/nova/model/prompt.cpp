@@ -42,10 +42,9 @@ std::array<float, kBoxFeatures> box_features(const Detection& d) {
 std::array<float, kBoxFeatures> box_features(const Detection& d, GeometryFrame frame, const Detection* anchor) {
   if (frame == GeometryFrame::Absolute) return box_features(d);
   const Box3D& b = d.box;
-  const Box3D a = anchor ? anchor->box : Box3D{};
-  const double ayaw = anchor ? a.yaw : 0.0;
+  const Box3D a = anchor ? anchor->box : Box3D{};  // no anchor: offsets from the origin, yaw 0
   return {float(b.x - a.x), float(b.y - a.y), float(b.z - a.z), float(b.l), float(b.w), float(b.h),
-          float(b.l * b.w * b.h), float(wrap_angle(b.yaw - ayaw)), float(d.score)};
+          float(b.l * b.w * b.h), float(wrap_angle(b.yaw - a.yaw)), float(d.score)};
 }
 
 const Detection* geometry_anchor(std::span<const Detection> history, const PromptOptions& opt) {
