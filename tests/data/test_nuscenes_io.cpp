@@ -15,6 +15,7 @@
 #include "nova/data/nuscenes_db.hpp"
 #include "nova/data/nuscenes_format.hpp"
 #include "nova/data/nuscenes_results.hpp"
+#include "error_of.hpp"
 
 namespace nova {
 namespace {
@@ -27,14 +28,7 @@ fs::path temp_dir(const std::string& name) {
   return p;
 }
 
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using nova::testing::error_of;
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

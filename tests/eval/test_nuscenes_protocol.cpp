@@ -12,9 +12,12 @@
 #include "nova/data/nuscenes_results.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/eval/nuscenes_protocol.hpp"
+#include "error_of.hpp"
 
 namespace nova {
 namespace {
+
+using nova::testing::error_of;
 namespace fs = std::filesystem;
 
 class NuScenesProtocol : public ::testing::Test {
@@ -34,14 +37,6 @@ class NuScenesProtocol : public ::testing::Test {
     for (const auto& c : r.classes)
       if (c.name == name) return c;
     throw Error("no class " + name);
-  }
-  std::string error_of(const std::function<void()>& fn) {
-    try {
-      fn();
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
   }
   fs::path dir_;
   NuScenesDatabase db_;

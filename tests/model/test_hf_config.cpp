@@ -10,6 +10,7 @@
 #include "nova/core/error.hpp"
 #include "nova/model/hf_config.hpp"
 #include "nova/model/json_util.hpp"
+#include "error_of.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,14 +43,7 @@ const char* kQwen25Config = R"({
   "vocab_size": 151936
 })";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const nova::Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using nova::testing::error_of;
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/model/safetensors.hpp"
+#include "error_of.hpp"
 
 namespace fs = std::filesystem;
 using nova::DType;
@@ -24,14 +25,7 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const nova::Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using nova::testing::error_of;
 
 // A file image from a literal header and a data section (header padded like the reference).
 std::string image(std::string header, const std::string& data) {

@@ -19,6 +19,7 @@
 #include "nova/model/tokenizer_byte_level.hpp"
 #include "nova/model/tokenizer_regex.hpp"
 #include "nova/model/tokenizer_unicode.hpp"
+#include "error_of.hpp"
 
 namespace fs = std::filesystem;
 using nova::Json;
@@ -57,14 +58,7 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const nova::Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using nova::testing::error_of;
 
 // A tiny hand-written byte-level tokenizer.json (256 byte tokens + a few merges) for the
 // hostile-file tests, so they run without the npm package.
