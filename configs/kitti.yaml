@@ -77,27 +77,14 @@ lm:
                              # and spinning OpenMP threads collapse (~1 frame/s) when the cores are shared
   max_tokens_per_forward: 6144
   max_candidates_per_row: 48
-  # "Motion-gated" association (ours, on top of the release's `tracker:` above; the faithful run is
-  # configs/kitti_nova_release.yaml, which leaves this block out). p_yes is scored only for
-  # same-class pairs within a per-class gate around the track's constant-velocity prediction, the
-  # cost keeps DESIGN.md §1.5's form (1 - p_yes) + w·distance, and the lifecycle is the tuned
-  # kinematic one. Chosen on the train sequences only (docs/lm_tracking.md); 10-30x fewer pairs.
-  tracker:
-    class_gate: true
-    yes_threshold: 0.05      # only clear "No"s are vetoed; the distance term ranks the rest
-    distance_weight: 0.3     # [1/m], to the CV prediction
-    detection_threshold: none
-    birth_threshold: none
-    motion: constant_velocity
-    report: state            # Kalman posterior when matched, prediction when lost
-    emit_lost: true
-    lost_score: kept
-    warmup_output: true
-    classes:
-      car: {gate: 3, min_hits: 2, max_age: 1, score: detection, hit_bonus: 0.5, hit_cap: 6}
-      pedestrian: {gate: 2, min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5,
-                   hit_cap: 6}
-      cyclist: {gate: 3, min_hits: 3, max_age: 3, emit_lost: false, score: mean, hit_bonus: 1.0, hit_cap: 10}
+  # The LM on a kinematic prior (ours, on top of the release; assoc/prior_fused_scorer.hpp): the
+  # kinematic scorer above proposes, with its own motion model, thresholds and lifecycle; the LM
+  # is asked only about the pairs it accepts, and a clear "No" (p_yes < veto) makes a pair
+  # infeasible. weight > 0 would also let p_yes re-rank accepted pairs; 0 = veto only. Chosen on
+  # the train sequences only (docs/lm_tracking.md). Other LM settings: configs/kitti_nova_release.yaml
+  # (faithful: the LM alone, the release's tracker), configs/kitti_lm_motion_gated.yaml (the LM
+  # alone inside constant-velocity distance gates).
+  kinematic_prior: {weight: 0, veto: 0.08}
 
 # Training (DESIGN.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
 # are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from

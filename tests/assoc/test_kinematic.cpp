@@ -192,12 +192,15 @@ TEST(ScorerRegistry, KittiPresetGivesTheKinematicBaseline) {
   EXPECT_DOUBLE_EQ(*setup.scorer->yes_threshold("car"), 0.4);
   EXPECT_NE(setup.description.find("giou_3d"), std::string::npos);
   // The release (LM) settings of the preset's plain tracker: section are untouched by the
-  // kinematic overrides; lm.tracker: puts the motion-gated association on top of them.
+  // kinematic overrides. kitti.yaml's lm has no tracker block (it runs on the kinematic prior's,
+  // tests/assoc/lm); the motion-gated preset puts its association on top of the release's.
   const TrackerConfig plain = tracker_config_from_preset(preset, "no-such-section");
   EXPECT_DOUBLE_EQ(plain.for_class("pedestrian").detection_threshold, 0.06);
   EXPECT_DOUBLE_EQ(plain.for_class("car").yes_threshold, 0.42);
   EXPECT_FALSE(plain.class_gate);
-  const TrackerConfig lm = tracker_config_from_preset(preset, "lm");
+  EXPECT_FALSE(preset.section("lm")["tracker"]);
+  const DatasetPreset gated = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_lm_motion_gated.yaml");
+  const TrackerConfig lm = tracker_config_from_preset(gated, "lm");
   EXPECT_TRUE(lm.class_gate);
   EXPECT_EQ(lm.motion, MotionModel::ConstantVelocity);
   EXPECT_TRUE(lm.report_state);

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The bundled model (models/nova-tiny-kitti) with configs/kitti.yaml's motion-gated association
-# tracks two dev sequences it was not trained on (0011: cars, 0017: pedestrians + a cyclist) to
-# the sAMOTA measured when it was committed, within a small margin (docs/lm_tracking.md); the
-# faithful preset (configs/kitti_nova_release.yaml) keeps the release's ungated settings.
+# The bundled model (models/nova-tiny-kitti) tracks two dev sequences it was not trained on (0011:
+# cars, 0017: pedestrians + a cyclist) to the sAMOTA measured when it was committed, within a
+# small margin (docs/lm_tracking.md), with configs/kitti.yaml's default (the LM vetoing the
+# kinematic scorer's pairs) and with configs/kitti_lm_motion_gated.yaml; the faithful preset
+# (configs/kitti_nova_release.yaml) keeps the release's ungated settings.
 # Skipped without libtorch or the shared KITTI data.
 # usage: lm_track_kitti.sh <nova-binary> <source-dir> <shared-data-dir>
 set -u
@@ -17,19 +18,26 @@ mkdir -p "$tmp/data"
 for d in calib detections label_02; do ln -s "$kitti/$d" "$tmp/data/$d"; done
 printf "0011 empty 000000 000373\n0017 empty 000000 000145\n" > "$tmp/data/seqmap.txt"
 cd "$src"  # the preset names the bundled model relative to the repository
-"$nova" track --config configs/kitti.yaml --data "$tmp/data" --out "$tmp/out" --scorer lm > "$tmp/track.txt" 2>&1 \
-  || fail "track: $(tail -3 "$tmp/track.txt")"
-grep -q "motion: constant_velocity" "$tmp/track.txt" || fail "lm.tracker overlay not in effect"
-"$nova" eval --protocol kitti --config configs/kitti.yaml --gt "$tmp/data" --results "$tmp/out" > "$tmp/eval.txt" 2>&1 \
-  || fail "eval: $(tail -3 "$tmp/eval.txt")"
-samota() { awk -v c="$1" '$1 == c { print $2; exit }' "$tmp/eval.txt"; }
-# Measured at commit on 0011 + 0017: Car 87.99, Pedestrian 75.99, Cyclist 47.50.
-for pair in "Car 87.0" "Pedestrian 74.0" "Cyclist 45.0"; do
-  set -- $pair
-  v=$(samota "$1")
-  [ -n "$v" ] || fail "no $1 row: $(cat "$tmp/eval.txt")"
-  awk -v v="$v" -v f="$2" 'BEGIN { exit !(v >= f) }' || fail "$1 sAMOTA $v below $2"
-done
+# track_and_check PRESET EXPECTED-LINE "Class floor" ...
+track_and_check() {
+  local preset="$1" expect="$2"; shift 2
+  "$nova" track --config "$preset" --data "$tmp/data" --out "$tmp/out" --scorer lm > "$tmp/track.txt" 2>&1 \
+    || fail "$preset: track: $(tail -3 "$tmp/track.txt")"
+  grep -q "$expect" "$tmp/track.txt" || fail "$preset: '$expect' not in effect"
+  "$nova" eval --protocol kitti --config "$preset" --gt "$tmp/data" --results "$tmp/out" > "$tmp/eval.txt" 2>&1 \
+    || fail "$preset: eval: $(tail -3 "$tmp/eval.txt")"
+  for pair in "$@"; do
+    set -- $pair
+    v=$(awk -v c="$1" '$1 == c { print $2; exit }' "$tmp/eval.txt")
+    [ -n "$v" ] || fail "$preset: no $1 row: $(cat "$tmp/eval.txt")"
+    awk -v v="$v" -v f="$2" 'BEGIN { exit !(v >= f) }' || fail "$preset: $1 sAMOTA $v below $2"
+  done
+  rm -rf "$tmp/out"
+}
+# Measured at commit on 0011 + 0017 (the kinematic tracker: Car 87.95, Pedestrian 76.00, Cyclist 47.45):
+# default Car 88.54, Pedestrian 76.00, Cyclist 47.45; motion-gated 87.99, 75.99, 47.50.
+track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08}" "Car 88.0" "Pedestrian 75.0" "Cyclist 45.0"
+track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 87.0" "Pedestrian 74.0" "Cyclist 45.0"
 # The faithful preset: no class gate, no motion model (first frames only: it scores every pair).
 printf "0017 empty 000000 000010\n" > "$tmp/data/seqmap.txt"
 "$nova" track --config configs/kitti_nova_release.yaml --data "$tmp/data" --out "$tmp/rel" --scorer lm \

@@ -63,15 +63,20 @@ void parse_scorer_options(const std::string& text, const std::string& where, std
   }
 }
 
+void apply_scorer_tracker_section(const DatasetPreset& preset, const std::string& scorer_section,
+                                  TrackerConfig& config) {
+  const YAML::Node s = preset.section(scorer_section);
+  if (s && s.IsMap() && s["tracker"]) {
+    if (s["tracker"].IsMap()) check_class_names(preset, s["tracker"]["classes"], scorer_section + ".tracker.classes");
+    apply_tracker_config(s["tracker"], preset.path, scorer_section + ".tracker", config);
+  }
+}
+
 TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std::string& scorer_section) {
   const YAML::Node base = preset.section("tracker");
   if (base && base.IsMap()) check_class_names(preset, base["classes"], "tracker.classes");
   TrackerConfig c = parse_tracker_config(base, preset.path, "tracker");
-  const YAML::Node s = preset.section(scorer_section);
-  if (s && s.IsMap() && s["tracker"]) {
-    if (s["tracker"].IsMap()) check_class_names(preset, s["tracker"]["classes"], scorer_section + ".tracker.classes");
-    apply_tracker_config(s["tracker"], preset.path, scorer_section + ".tracker", c);
-  }
+  apply_scorer_tracker_section(preset, scorer_section, c);
   return c;
 }
 

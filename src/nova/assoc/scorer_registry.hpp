@@ -59,6 +59,9 @@ void parse_scorer_options(const std::string& text, const std::string& where, std
 
 // The preset's `tracker:` section with `<scorer_section>.tracker:` applied on top.
 TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std::string& scorer_section);
+// Applies `<scorer_section>.tracker:` (when present) on top of `config`.
+void apply_scorer_tracker_section(const DatasetPreset& preset, const std::string& scorer_section,
+                                  TrackerConfig& config);
 
 struct ScorerRegistrar {
   ScorerRegistrar(const std::string& name, ScorerFactory factory) { register_scorer(name, std::move(factory)); }

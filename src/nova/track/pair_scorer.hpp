@@ -67,6 +67,11 @@ struct PairScores {
     p[i] = value;
     evaluated[i] = 1;
   }
+  void clear(int r, int c) {  // back to "not evaluated" (the cell becomes infeasible)
+    const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+    p[i] = 0.0f;
+    evaluated[i] = 0;
+  }
   float at(int r, int c) const { return p[static_cast<std::size_t>(r) * cols + c]; }
   bool was_evaluated(int r, int c) const { return evaluated[static_cast<std::size_t>(r) * cols + c] != 0; }
 };

@@ -107,3 +107,29 @@ TEST(LmConfig, ParsesOverridesAndRejectsUnknownKeys) {
   auto none = write_preset("");
   EXPECT_THROW(parse_lm_config(load_preset(none.string()), {}), Error);  // no model anywhere
 }
+
+TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
+  // The shipped default: the LM vetoes the kinematic scorer's pairs (configs/kitti.yaml).
+  const LmConfig kitti = parse_lm_config(load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti.yaml"), {});
+  ASSERT_TRUE(kitti.kinematic_prior.has_value());
+  EXPECT_DOUBLE_EQ(kitti.kinematic_prior->weight, 0.0);
+  EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto, 0.08);
+  EXPECT_NE(format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08}"), std::string::npos);
+  // The faithful and motion-gated presets run the LM alone.
+  for (const char* name : {"/configs/kitti_nova_release.yaml", "/configs/kitti_lm_motion_gated.yaml"})
+    EXPECT_FALSE(parse_lm_config(load_preset(std::string(NOVA_SOURCE_DIR) + name), {}).kinematic_prior) << name;
+  auto error_of = [](const std::string& body) -> std::string {
+    try {
+      parse_lm_config(load_preset(write_preset("lm:\n  model: m\n  kinematic_prior: " + body + "\n").string()), {});
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("{weight: 0.5, veto: 0.1}"), "");
+  EXPECT_NE(error_of("{weight: -1}").find("lm.kinematic_prior.weight: must be >= 0"), std::string::npos);
+  EXPECT_NE(error_of("{veto: 1.5}").find("lm.kinematic_prior.veto: must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(error_of("{vet: 0.1}").find("lm.kinematic_prior.vet: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("0.1").find("lm.kinematic_prior: expected a map"), std::string::npos);
+  EXPECT_NE(error_of("{veto: .nan}").find("veto"), std::string::npos);
+}

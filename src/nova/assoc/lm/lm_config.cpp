@@ -1,6 +1,8 @@
 #include "nova/assoc/lm/lm_config.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -21,6 +23,12 @@ bool parse_bool(const std::string& v, const std::string& where) {
   throw Error(where + ": expected true or false, got '" + v + "'");
 }
 
+std::string format_number(double x) {
+  std::ostringstream o;
+  o << x;
+  return o.str();
+}
+
 int parse_count(const std::string& v, const std::string& where) {
   try {
     size_t n = 0;
@@ -39,7 +47,7 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   const std::string& path = preset.path;
   check_known_keys(n, path, "lm",
                    {"model", "adapter", "hybrid", "geometry", "bf16", "threads", "max_tokens_per_forward",
-                    "max_candidates_per_row", "tracker"});
+                    "max_candidates_per_row", "kinematic_prior", "tracker"});
   std::string geometry = "box";
   read_optional(n, "model", c.model_dir, path, "lm");
   read_optional(n, "adapter", c.adapter_dir, path, "lm");
@@ -50,6 +58,17 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   read_optional(n, "max_tokens_per_forward", c.scorer.max_tokens_per_forward, path, "lm");
   read_optional(n, "max_candidates_per_row", c.scorer.max_candidates_per_row, path, "lm");
   c.scorer.prompt.geometry = parse_geometry(geometry, path + ": lm.geometry");
+  if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
+    const std::string where = "lm.kinematic_prior";
+    if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto}");
+    check_known_keys(kp, path, where, {"weight", "veto"});
+    PriorFusion f;
+    read_optional(kp, "weight", f.weight, path, where);
+    read_optional(kp, "veto", f.veto, path, where);
+    if (!(f.weight >= 0) || !std::isfinite(f.weight)) throw Error(path + ": " + where + ".weight: must be >= 0");
+    if (!(f.veto >= 0 && f.veto <= 1)) throw Error(path + ": " + where + ".veto: must be in [0, 1]");
+    c.kinematic_prior = f;
+  }
   // A relative model path in a preset is relative to the repository root the preset lives in
   // (configs/..), so `nova track` works from any directory.
   auto anchor = [&](std::string& p) {
@@ -87,6 +106,11 @@ std::string format_lm_config(const LmConfig& c) {
   s += "  threads: " + std::to_string(c.scorer.threads) + "\n";
   s += "  max_tokens_per_forward: " + std::to_string(c.scorer.max_tokens_per_forward) + "\n";
   s += "  max_candidates_per_row: " + std::to_string(c.scorer.max_candidates_per_row) + "\n";
+  if (c.kinematic_prior)
+    s += "  kinematic_prior: {weight: " + format_number(c.kinematic_prior->weight) +
+         ", veto: " + format_number(c.kinematic_prior->veto) + "}\n";
+  else
+    s += "  kinematic_prior: none\n";
   return s;
 }
 

@@ -1,0 +1,87 @@
+#include "nova/assoc/prior_fused_scorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nova/core/error.hpp"
+
+namespace nova {
+
+PriorFusedScorer::PriorFusedScorer(std::unique_ptr<PairScorer> prior, std::unique_ptr<PairScorer> refiner,
+                                   PriorFusion fusion)
+    : prior_(std::move(prior)), refiner_(std::move(refiner)), fusion_(fusion) {
+  if (!prior_ || !refiner_) throw Error("PriorFusedScorer: prior and refiner are both required");
+  if (!(fusion_.weight >= 0) || !std::isfinite(fusion_.weight)) throw Error("prior fusion: weight must be >= 0");
+  if (!(fusion_.veto >= 0 && fusion_.veto <= 1)) throw Error("prior fusion: veto must be in [0, 1]");
+}
+
+void PriorFusedScorer::begin_sequence(const std::string& name) {
+  prior_->begin_sequence(name);
+  refiner_->begin_sequence(name);
+}
+
+// Only the prior predicts: Track::predicted is its motion model's box.
+void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) { prior_->predict(tracks, frame); }
+
+void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
+  prior_->score(req, scores);
+  const int rows = static_cast<int>(req.tracks.size()), cols = static_cast<int>(req.detections.size());
+  refine_mask_.rows = rows;
+  refine_mask_.cols = cols;
+  refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
+  std::size_t asked = 0;
+  for (int r = 0; r < rows; ++r) {
+    const double thr = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
+    for (int c = 0; c < cols; ++c) {
+      if (!scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
+      refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
+      ++asked;
+    }
+  }
+  if (asked == 0) return;
+  refined_.reset(rows, cols);
+  refiner_->score(ScoreRequest{req.frame, req.tracks, req.detections, &refine_mask_}, refined_);
+  for (int r = 0; r < rows; ++r) {
+    const double thr = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
+    for (int c = 0; c < cols; ++c) {
+      if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
+      ++stats_.refined;
+      const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
+      if (q < fusion_.veto) {
+        scores.clear(r, c);
+        ++stats_.vetoed;
+        continue;
+      }
+      // The prior's margin above its threshold, as a fraction of the room up to 1, shrinks by
+      // weight · (1 − q) but stays >= 0: the refiner re-ranks, and only the veto rejects.
+      const double room = 1.0 - thr;
+      const double margin = room > 0 ? (scores.at(r, c) - thr) / room : 0.0;
+      const double fused = thr + std::max(0.0, margin - fusion_.weight * (1.0 - q)) * room;
+      float f = static_cast<float>(fused);
+      while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);  // float rounding must not drop it
+      scores.set(r, c, f);
+    }
+  }
+}
+
+void PriorFusedScorer::on_match(Track& track, const Detection& det) {
+  prior_->on_match(track, det);
+  refiner_->on_match(track, det);
+}
+
+void PriorFusedScorer::on_birth(Track& track) {
+  prior_->on_birth(track);
+  refiner_->on_birth(track);
+}
+
+void PriorFusedScorer::on_miss(Track& track) {
+  prior_->on_miss(track);
+  refiner_->on_miss(track);
+}
+
+void PriorFusedScorer::on_remove(const Track& track) {
+  prior_->on_remove(track);
+  refiner_->on_remove(track);
+}
+
+}  // namespace nova

@@ -1,0 +1,64 @@
+#pragma once
+// PriorFusedScorer — a second scorer refining a prior one (ours, on top of DESIGN.md §1.5).
+//
+// The prior (the kinematic AB3DMOT scorer) owns everything about motion: it predicts each track,
+// is updated on matches, reports the boxes and states the per-class match thresholds, so with
+// weight = veto = 0 the fused tracker is the prior's tracker, bit for bit. The refiner (the
+// language model) is asked only about the cells the prior would accept (p_prior >= the prior's
+// threshold for the track's class), and changes them:
+//   p_refiner <  veto  → the cell becomes infeasible (a clear "No" overrules the geometry);
+//   otherwise          → the prior's margin above its threshold t, m = (p_prior − t) / (1 − t),
+//                        becomes max(0, m − weight · (1 − p_refiner)), and p = t + m · (1 − t).
+// Margins keep the weight independent of the prior's metric (GIoU maps to p in [0, 1], a 2 m
+// distance gate to [0.96, 1]), and the floor keeps every accepted cell accepted: the refiner
+// re-ranks the prior's candidates, and only its veto takes a match away. Cells the prior rejects
+// stay as the prior scored them. Everything a refiner's p_yes adds to the
+// motion prior is measured against the prior alone (docs/lm_tracking.md).
+#include <cstdint>
+#include <memory>
+
+#include "nova/track/pair_scorer.hpp"
+
+namespace nova {
+
+struct PriorFusion {
+  double weight = 0;  // fraction of the prior's margin taken off per unit of (1 − p_refiner), >= 0
+  double veto = 0;    // p_refiner below this makes the cell infeasible, in [0, 1]
+};
+
+// Per-run counts of what the refiner did (cells of the prior it was asked about, and changed).
+struct PriorFusionStats {
+  std::int64_t refined = 0;  // cells scored by the refiner
+  std::int64_t vetoed = 0;   // of those, made infeasible
+};
+
+class PriorFusedScorer : public PairScorer {
+ public:
+  PriorFusedScorer(std::unique_ptr<PairScorer> prior, std::unique_ptr<PairScorer> refiner, PriorFusion fusion);
+
+  std::string name() const override { return refiner_->name() + "+" + prior_->name(); }
+  void begin_sequence(const std::string& sequence_name) override;
+  void predict(std::span<Track* const> tracks, int frame) override;
+  void score(const ScoreRequest& request, PairScores& scores) override;
+  void on_match(Track& track, const Detection& det) override;
+  void on_birth(Track& track) override;
+  void on_miss(Track& track) override;
+  void on_remove(const Track& track) override;
+  Box3D report_box(const Track& track) const override { return prior_->report_box(track); }
+  std::optional<double> yes_threshold(const std::string& track_label) const override {
+    return prior_->yes_threshold(track_label);
+  }
+
+  const PriorFusionStats& stats() const { return stats_; }
+  PairScorer& prior() { return *prior_; }
+  PairScorer& refiner() { return *refiner_; }
+
+ private:
+  std::unique_ptr<PairScorer> prior_, refiner_;
+  PriorFusion fusion_;
+  PriorFusionStats stats_;
+  GateMask refine_mask_;   // cells the refiner is asked about
+  PairScores refined_;     // its p_yes
+};
+
+}  // namespace nova

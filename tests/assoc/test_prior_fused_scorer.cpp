@@ -1,0 +1,220 @@
+// PriorFusedScorer (a refiner on top of the kinematic prior): with weight = veto = 0 the tracker
+// is the prior's tracker bit for bit; the refiner is asked only about cells the prior accepts;
+// hand-computed fused values; the floor keeps accepted cells accepted (float rounding included);
+// the veto rejects; a strong "No" re-ranks the prior's two candidates; bad settings are errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+
+#include "nova/assoc/kinematic_scorer.hpp"
+#include "nova/assoc/prior_fused_scorer.hpp"
+#include "nova/core/error.hpp"
+#include "nova/track/tracker.hpp"
+
+using namespace nova;
+
+namespace {
+
+Detection det(double x, double y, const std::string& label = "car", double score = 5.0) {
+  Detection d;
+  d.box = label == "car" ? Box3D{x, y, -0.8, 4.2, 1.8, 1.6, 0} : Box3D{x, y, -0.8, 1.8, 0.6, 1.7, 0};
+  d.label = label;
+  d.score = score;
+  return d;
+}
+
+Frame frame(int i, std::vector<Detection> d) {
+  Frame f;
+  f.index = i;
+  f.detections = std::move(d);
+  return f;
+}
+
+KinematicConfig kitti_like() {
+  return parse_kinematic_config(YAML::Load(R"(
+distance_scale: 50
+classes:
+  car: {metric: giou_3d, threshold: -0.2}
+  cyclist: {metric: dist_3d, threshold: 2}
+)"),
+                                "k.yaml");
+}
+
+TrackerConfig ab3dmot_tracker() {
+  TrackerConfig c;
+  c.class_gate = true;
+  c.rule = FeasibilityRule::ThresholdAfter;
+  c.defaults.min_hits = 1;
+  c.defaults.max_age = 2;
+  c.defaults.emit_lost = true;
+  return c;
+}
+
+// A refiner whose p_yes is a function of (track id, detection x); records the cells it was asked.
+struct TableRefiner : PairScorer {
+  std::function<double(int, double)> p = [](int, double) { return 1.0; };
+  std::vector<std::pair<int, int>>* asked = nullptr;  // (track id, column)
+  std::string name() const override { return "table"; }
+  void score(const ScoreRequest& req, PairScores& s) override {
+    for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r)
+      for (int c = 0; c < static_cast<int>(req.detections.size()); ++c) {
+        if (!req.gate->at(r, c)) continue;
+        if (asked) asked->push_back({req.tracks[r]->id, c});
+        s.set(r, c, static_cast<float>(p(req.tracks[r]->id, req.detections[c].box.x)));
+      }
+  }
+};
+
+// Two cars driving side by side, crossing lanes, one missed frame, a clutter box, a cyclist.
+std::vector<Frame> scene() {
+  std::vector<Frame> f;
+  for (int i = 0; i < 12; ++i) {
+    std::vector<Detection> d;
+    const double a = 10 + 1.2 * i, b = 12 + 1.0 * i;
+    d.push_back(det(a, 0.3 * i));
+    if (i != 5) d.push_back(det(b, 4.0 - 0.3 * i));
+    if (i % 4 == 1) d.push_back(det(a + 2.5, 1.0 + 0.3 * i, "car", 0.5));  // clutter near car 1
+    d.push_back(det(30 - 0.8 * i, -5, "cyclist"));
+    f.push_back(frame(i, std::move(d)));
+  }
+  return f;
+}
+
+std::vector<std::vector<TrackedObject>> run(PairScorer& s, const std::vector<Frame>& frames) {
+  Tracker t(ab3dmot_tracker(), s);
+  t.begin_sequence("s");
+  std::vector<std::vector<TrackedObject>> out;
+  for (const Frame& f : frames) out.push_back(t.step(f));
+  return out;
+}
+
+std::unique_ptr<PriorFusedScorer> fused(std::function<double(int, double)> p, PriorFusion f,
+                                        std::vector<std::pair<int, int>>* asked = nullptr) {
+  auto refiner = std::make_unique<TableRefiner>();
+  refiner->p = std::move(p);
+  refiner->asked = asked;
+  return std::make_unique<PriorFusedScorer>(std::make_unique<KinematicScorer>(kitti_like()), std::move(refiner), f);
+}
+
+}  // namespace
+
+TEST(PriorFusedScorer, ZeroWeightAndVetoIsThePriorBitForBit) {
+  KinematicScorer prior(kitti_like());
+  const auto expected = run(prior, scene());
+  // Whatever the refiner says (here: an arbitrary, id- and position-dependent p), it changes nothing.
+  auto f = fused([](int id, double x) { return std::fmod(0.37 * id + 0.11 * x, 1.0); }, PriorFusion{0, 0});
+  const auto got = run(*f, scene());
+  ASSERT_EQ(got.size(), expected.size());
+  long boxes = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].size(), expected[i].size()) << "frame " << i;
+    for (std::size_t k = 0; k < got[i].size(); ++k) {
+      EXPECT_EQ(got[i][k].track_id, expected[i][k].track_id);
+      EXPECT_EQ(got[i][k].det.box.x, expected[i][k].det.box.x);
+      EXPECT_EQ(got[i][k].det.box.y, expected[i][k].det.box.y);
+      EXPECT_EQ(got[i][k].det.score, expected[i][k].det.score);
+      ++boxes;
+    }
+  }
+  EXPECT_GT(boxes, 30);
+  EXPECT_GT(f->stats().refined, 20);
+  EXPECT_EQ(f->stats().vetoed, 0);
+  EXPECT_EQ(f->name(), "table+kinematic");
+}
+
+TEST(PriorFusedScorer, RefinerIsAskedOnlyAboutCellsThePriorAccepts) {
+  KinematicScorer k(kitti_like());
+  std::vector<std::pair<int, int>> asked;
+  auto f = fused([](int, double) { return 0.9; }, PriorFusion{0.5, 0.1}, &asked);
+  Tracker t(ab3dmot_tracker(), *f);
+  t.begin_sequence("s");
+  t.step(frame(0, {det(10, 0), det(30, 0)}));
+  // Frame 1: car 1 (x 10) moves to 11 — GIoU high; the far box (x 45) is gated in by class but
+  // GIoU ≈ −1 (p ≈ 0), below the prior's 0.4: never shown to the refiner.
+  asked.clear();
+  t.step(frame(1, {det(11, 0), det(45, 0)}));
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0], (std::pair<int, int>{1, 0}));
+  EXPECT_EQ(f->stats().refined, 1);
+}
+
+TEST(PriorFusedScorer, FusedValueIsTheShrunkMarginAndStaysAccepted) {
+  auto check = [](const std::string& label, double prior_p, double q, double weight, double expected) {
+    // A prior that returns a fixed p for its one cell; the kinematic scorer's thresholds.
+    struct FixedPrior : KinematicScorer {
+      double p = 0;
+      using KinematicScorer::KinematicScorer;
+      void predict(std::span<Track* const>, int) override {}
+      void score(const ScoreRequest&, PairScores& s) override { s.set(0, 0, static_cast<float>(p)); }
+    };
+    auto prior = std::make_unique<FixedPrior>(kitti_like());
+    prior->p = prior_p;
+    const double thr = *prior->yes_threshold(label);
+    auto refiner = std::make_unique<TableRefiner>();
+    refiner->p = [q](int, double) { return q; };
+    PriorFusedScorer f(std::move(prior), std::move(refiner), PriorFusion{weight, 0.05});
+    Track t;
+    t.id = 1;
+    t.label = label;
+    const Track* rows[] = {&t};
+    const Detection d = det(0, 0, label);
+    GateMask g{1, 1, {1}};
+    PairScores s;
+    s.reset(1, 1);
+    f.score(ScoreRequest{0, rows, std::span<const Detection>(&d, 1), &g}, s);
+    ASSERT_TRUE(s.was_evaluated(0, 0));
+    EXPECT_NEAR(s.at(0, 0), expected, 1e-6) << label << " p " << prior_p << " q " << q;
+    EXPECT_GE(static_cast<double>(s.at(0, 0)), thr);
+  };
+  // Car: threshold 0.4, room 0.6. p 0.8 → margin 2/3; q 0.5, w 0.5 → 2/3 − 0.25 = 5/12 → 0.65.
+  check("car", 0.8, 0.5, 0.5, 0.65);
+  check("car", 0.8, 1.0, 3.0, 0.8);   // a full "Yes" keeps the prior's value
+  check("car", 0.8, 0.2, 3.0, 0.4);   // floored at the threshold, not dropped
+  // Cyclist: 2 m distance gate → threshold 0.96 (not exact in float), room 0.04. 1 m away:
+  // p 0.98 → margin 0.5; q 0.6, w 0.5 → 0.3 → 0.972. Floored: stays >= 0.96 as a double.
+  check("cyclist", 0.98, 0.6, 0.5, 0.972);
+  check("cyclist", 0.98, 0.06, 5.0, 0.96);
+}
+
+TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
+  // Car 1 at x 10 moving +1 m/frame; at frame 2 two boxes: A at 12 (the prior's pick, on the
+  // prediction) and B at 12.6 (also accepted). The refiner believes B.
+  auto frames = [] {
+    return std::vector<Frame>{frame(0, {det(10, 0)}), frame(1, {det(11, 0)}), frame(2, {det(12, 0), det(12.6, 0.3)})};
+  };
+  auto matched_x = [](PairScorer& s, const std::vector<Frame>& fr) {
+    const auto out = run(s, fr);
+    for (const auto& o : out.back())
+      if (o.track_id == 1) return o.det.box.x;
+    return -1.0;
+  };
+  auto believes_b = [](int, double x) { return x > 12.3 ? 0.95 : 0.3; };
+  KinematicScorer prior(kitti_like());
+  const double prior_x = matched_x(prior, frames());
+  EXPECT_LT(prior_x, 12.3);  // the reported (Kalman) box follows A
+  auto weak = fused(believes_b, PriorFusion{0.0, 0.05});
+  EXPECT_EQ(matched_x(*weak, frames()), prior_x);  // no weight: the prior's ranking
+  auto strong = fused(believes_b, PriorFusion{1.0, 0.05});
+  EXPECT_GT(matched_x(*strong, frames()), 12.0);   // A's margin is shrunk below B's: track 1 takes B
+  EXPECT_GT(matched_x(*strong, frames()), prior_x);
+  // Veto: the refiner says a clear No to A and B; track 1 is lost, two new tracks are born.
+  auto veto = fused([](int id, double x) { return id == 1 && x > 11.5 ? 0.01 : 1.0; }, PriorFusion{0.0, 0.05});
+  const auto out = run(*veto, frames());
+  EXPECT_EQ(veto->stats().vetoed, 2);
+  int born = 0;
+  for (const auto& o : out.back()) born += o.track_id > 1;
+  EXPECT_EQ(born, 2);
+}
+
+TEST(PriorFusedScorer, BadSettingsAreErrors) {
+  auto make = [](PriorFusion f) {
+    return PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), f);
+  };
+  EXPECT_THROW(make(PriorFusion{-0.1, 0}), Error);
+  EXPECT_THROW(make(PriorFusion{NAN, 0}), Error);
+  EXPECT_THROW(make(PriorFusion{0, 1.5}), Error);
+  EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
+}
