@@ -2,11 +2,12 @@
 // with a registered scorer — by default the LM scorer with the bundled model — over a dataset's
 // sequences, I/O excluded. Two variants run in the same process on the same scorer object:
 //   * the preset's effective settings for that scorer (`tracker:` with `<scorer>.tracker:` on top;
-//     for configs/kitti.yaml's lm that is the motion-gated setting), timed over every frame;
+//     for configs/kitti.yaml's lm: the LM refining the kinematic scorer, on its lifecycle), timed
+//     over every frame;
 //   * the baseline: the preset's plain `tracker:` section (for KITTI the NOVA release's settings:
-//     no distance gate, no class gate, so every track–detection pair is scored), timed over at
-//     most --baseline-seconds, split evenly over the sequences (the first frames of each),
-//     because it is far slower.
+//     no distance gate, no class gate, so every track–detection pair is scored) with the scorer
+//     alone (a refiner without its prior), timed over at most --baseline-seconds, split evenly
+//     over the sequences (the first frames of each), because it is far slower.
 // It prints frames/s, pairs scored per frame, the ratio to the baseline and to the 10 Hz-sensor
 // target of 30 frames/s.
 #include <chrono>
@@ -16,6 +17,7 @@
 
 #include "bench_dataset.hpp"
 #include "cli.hpp"
+#include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/track/tracker.hpp"
 
@@ -85,18 +87,27 @@ int run_bench_track(int argc, char** argv) {
 
   long checksum = 0;
   const TrackTiming main_run = time_frames(*setup.scorer, setup.tracker, sequences, 0, checksum);
+  // A refiner on a prior: the baseline runs the refiner alone, and the pairs it scored are counted.
+  auto* fused = dynamic_cast<nova::PriorFusedScorer*>(setup.scorer.get());
   std::printf("  %-52s %8.1f frames/s  %7.1f pairs/frame  (%ld frames, %.2f s)\n",
-              ("preset settings (tracker: + " + scorer_name + ".tracker:)").c_str(), main_run.fps(),
+              ("preset settings (" + setup.scorer->name() + ")").c_str(), main_run.fps(),
               main_run.pairs_per_frame(), main_run.frames, main_run.seconds);
+  if (fused)
+    std::printf("  %-52s %8.1f pairs/frame scored by %s, %.1f%% of them vetoed\n", "",
+                main_run.frames > 0 ? static_cast<double>(fused->stats().refined) / main_run.frames : 0.0,
+                fused->refiner().name().c_str(),
+                fused->stats().refined > 0 ? 100.0 * fused->stats().vetoed / fused->stats().refined : 0.0);
   std::fflush(stdout);
 
   const double base_s = args.get_double("baseline-seconds");
   if (base_s > 0) {
     // The plain `tracker:` section: the section name below names no preset section.
     const nova::TrackerConfig base_cfg = nova::tracker_config_from_preset(preset, "tracker-only");
-    const TrackTiming base = time_frames(*setup.scorer, base_cfg, sequences, base_s, checksum);
+    nova::PairScorer& base_scorer = fused ? fused->refiner() : *setup.scorer;
+    const TrackTiming base = time_frames(base_scorer, base_cfg, sequences, base_s, checksum);
     std::printf("  %-52s %8.1f frames/s  %7.1f pairs/frame  (%ld frames, %.2f s)\n",
-                "baseline: plain tracker: section", base.fps(), base.pairs_per_frame(), base.frames, base.seconds);
+                ("baseline: plain tracker: section (" + base_scorer.name() + ")").c_str(), base.fps(),
+                base.pairs_per_frame(), base.frames, base.seconds);
     std::printf("  ratio preset / baseline: %.2fx\n", base.fps() > 0 ? main_run.fps() / base.fps() : 0.0);
   }
   const double target = args.get_double("target");
