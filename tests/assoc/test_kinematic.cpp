@@ -15,46 +15,16 @@
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/track/tracker.hpp"
+#include "kinematic_fixture.hpp"
 
 using namespace nova;
 
 namespace {
 
-Detection det(double x, double y, const std::string& label = "car", double yaw = 0, double score = 5.0) {
-  Detection d;
-  d.box = label == "car" ? Box3D{x, y, -0.8, 4.2, 1.8, 1.6, yaw} : Box3D{x, y, -0.8, 0.8, 0.6, 1.7, yaw};
-  d.label = label;
-  d.score = score;
-  return d;
-}
-
-Frame frame(int i, std::vector<Detection> d) {
-  Frame f;
-  f.index = i;
-  f.detections = std::move(d);
-  return f;
-}
-
-KinematicConfig kitti_like() {
-  return parse_kinematic_config(YAML::Load(R"(
-distance_scale: 50
-classes:
-  car: {metric: giou_3d, threshold: -0.2}
-  pedestrian: {metric: giou_3d, threshold: -0.4}
-  cyclist: {metric: dist_3d, threshold: 2}
-)"),
-                                "k.yaml");
-}
-
-// AB3DMOT-style tracker settings for the tests: per class, threshold after assignment.
-TrackerConfig ab3dmot_tracker() {
-  TrackerConfig c;
-  c.class_gate = true;
-  c.rule = FeasibilityRule::ThresholdAfter;
-  c.defaults.min_hits = 1;
-  c.defaults.max_age = 2;
-  return c;
-}
+using nova::testing::ab3dmot_tracker;
+using nova::testing::det;
+using nova::testing::frame;
+using nova::testing::kitti_like;
 
 std::string error_of(const std::string& yaml) {
   try {

@@ -13,42 +13,19 @@
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/track/tracker.hpp"
+#include "kinematic_fixture.hpp"
 
 using namespace nova;
 
 namespace {
 
-Detection det(double x, double y, const std::string& label = "car", double score = 5.0) {
-  Detection d;
-  d.box = label == "car" ? Box3D{x, y, -0.8, 4.2, 1.8, 1.6, 0} : Box3D{x, y, -0.8, 1.8, 0.6, 1.7, 0};
-  d.label = label;
-  d.score = score;
-  return d;
-}
+using nova::testing::det;
+using nova::testing::frame;
+using nova::testing::kitti_like;
 
-Frame frame(int i, std::vector<Detection> d) {
-  Frame f;
-  f.index = i;
-  f.detections = std::move(d);
-  return f;
-}
-
-KinematicConfig kitti_like() {
-  return parse_kinematic_config(YAML::Load(R"(
-distance_scale: 50
-classes:
-  car: {metric: giou_3d, threshold: -0.2}
-  cyclist: {metric: dist_3d, threshold: 2}
-)"),
-                                "k.yaml");
-}
-
+// The kinematic fixture's AB3DMOT settings, reporting lost tracks.
 TrackerConfig ab3dmot_tracker() {
-  TrackerConfig c;
-  c.class_gate = true;
-  c.rule = FeasibilityRule::ThresholdAfter;
-  c.defaults.min_hits = 1;
-  c.defaults.max_age = 2;
+  TrackerConfig c = nova::testing::ab3dmot_tracker();
   c.defaults.emit_lost = true;
   return c;
 }
@@ -76,7 +53,7 @@ std::vector<Frame> scene() {
     const double a = 10 + 1.2 * i, b = 12 + 1.0 * i;
     d.push_back(det(a, 0.3 * i));
     if (i != 5) d.push_back(det(b, 4.0 - 0.3 * i));
-    if (i % 4 == 1) d.push_back(det(a + 2.5, 1.0 + 0.3 * i, "car", 0.5));  // clutter near car 1
+    if (i % 4 == 1) d.push_back(det(a + 2.5, 1.0 + 0.3 * i, "car", 0, 0.5));  // clutter near car 1
     d.push_back(det(30 - 0.8 * i, -5, "cyclist"));
     f.push_back(frame(i, std::move(d)));
   }

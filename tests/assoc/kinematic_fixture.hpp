@@ -1,0 +1,53 @@
+#pragma once
+// Hand-made scenes for the kinematic-scorer tests: a KITTI-sized car (or a pedestrian-sized box for
+// any other label), a frame, the preset's KITTI affinities, and AB3DMOT-style tracker settings.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "nova/assoc/kinematic_config.hpp"
+#include "nova/data/detection.hpp"
+#include "nova/track/tracker_config.hpp"
+
+namespace nova::testing {
+
+inline Detection det(double x, double y, const std::string& label = "car", double yaw = 0, double score = 5.0) {
+  Detection d;
+  d.box = label == "car" ? Box3D{x, y, -0.8, 4.2, 1.8, 1.6, yaw} : Box3D{x, y, -0.8, 0.8, 0.6, 1.7, yaw};
+  d.label = label;
+  d.score = score;
+  return d;
+}
+
+inline Frame frame(int i, std::vector<Detection> d) {
+  Frame f;
+  f.index = i;
+  f.detections = std::move(d);
+  return f;
+}
+
+// configs/kitti.yaml's kinematic affinities (p thresholds: car 0.4, pedestrian 0.3, cyclist 0.96).
+inline KinematicConfig kitti_like() {
+  return parse_kinematic_config(YAML::Load(R"(
+distance_scale: 50
+classes:
+  car: {metric: giou_3d, threshold: -0.2}
+  pedestrian: {metric: giou_3d, threshold: -0.4}
+  cyclist: {metric: dist_3d, threshold: 2}
+)"),
+                                "k.yaml");
+}
+
+// AB3DMOT-style tracker settings: per class, threshold after assignment.
+inline TrackerConfig ab3dmot_tracker() {
+  TrackerConfig c;
+  c.class_gate = true;
+  c.rule = FeasibilityRule::ThresholdAfter;
+  c.defaults.min_hits = 1;
+  c.defaults.max_age = 2;
+  return c;
+}
+
+}  // namespace nova::testing
