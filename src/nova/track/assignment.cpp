@@ -5,64 +5,9 @@
 #include <numeric>
 
 #include "nova/core/error.hpp"
+#include "nova/core/hungarian.hpp"
 
 namespace nova {
-namespace {
-
-// Dense Hungarian for n <= m (rows <= cols) on finite costs: returns col assigned to each row.
-// Shortest augmenting paths with potentials; every row gets a column.
-std::vector<int> dense_hungarian(const std::vector<double>& c, int n, int m) {
-  const double inf = std::numeric_limits<double>::infinity();
-  // 1-based arrays as in the classical formulation; p[j] = row matched to column j (0 = none).
-  std::vector<double> u(n + 1, 0.0), v(m + 1, 0.0), minv(m + 1);
-  std::vector<int> p(m + 1, 0), way(m + 1, 0);
-  std::vector<char> used(m + 1);
-  for (int i = 1; i <= n; ++i) {
-    p[0] = i;
-    int j0 = 0;
-    std::fill(minv.begin(), minv.end(), inf);
-    std::fill(used.begin(), used.end(), 0);
-    do {
-      used[j0] = 1;
-      const int i0 = p[j0];
-      double delta = inf;
-      int j1 = 0;
-      const double* row = &c[static_cast<std::size_t>(i0 - 1) * m];
-      for (int j = 1; j <= m; ++j) {
-        if (used[j]) continue;
-        const double cur = row[j - 1] - u[i0] - v[j];
-        if (cur < minv[j]) {
-          minv[j] = cur;
-          way[j] = j0;
-        }
-        if (minv[j] < delta) {
-          delta = minv[j];
-          j1 = j;
-        }
-      }
-      for (int j = 0; j <= m; ++j) {
-        if (used[j]) {
-          u[p[j]] += delta;
-          v[j] -= delta;
-        } else {
-          minv[j] -= delta;
-        }
-      }
-      j0 = j1;
-    } while (p[j0] != 0);
-    do {
-      const int j1 = way[j0];
-      p[j0] = p[j1];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  std::vector<int> row_to_col(n, -1);
-  for (int j = 1; j <= m; ++j)
-    if (p[j] != 0) row_to_col[p[j] - 1] = j - 1;
-  return row_to_col;
-}
-
-}  // namespace
 
 std::vector<Match> solve_hungarian(const CostMatrix& m) {
   // Keep only rows and columns with at least one feasible cell (cheap, and the common case of a
@@ -100,7 +45,7 @@ std::vector<Match> solve_hungarian(const CostMatrix& m) {
       const double x = m.at(r, cc);
       c[static_cast<std::size_t>(i) * k + j] = m.feasible(r, cc) ? x : big;
     }
-  const std::vector<int> assign = dense_hungarian(c, n, k);
+  const std::vector<int> assign = hungarian_rows_le_cols(c, n, k);
   std::vector<Match> out;
   for (int i = 0; i < n; ++i) {
     const int j = assign[i];
