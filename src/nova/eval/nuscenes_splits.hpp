@@ -1,14 +1,15 @@
 #pragma once
-// nuScenes split names → scene names (the devkit's utils/splits.py). nova embeds the small
-// mini_train / mini_val lists; for train / val / test (700 / 150 / 150 scenes) pass the scene
-// names explicitly (`nova eval --scenes`), which nova then checks against the database.
+// nuScenes split names → scene names (the devkit's utils/splits.py). nova embeds mini_train,
+// mini_val, mini and the v1.0 train / val / test lists (700 / 150 / 150 scenes); any other split
+// (train_detect, train_track, a custom one) takes its scene names from `nova eval --scenes`,
+// which nova then checks against the database.
 #include <string>
 #include <vector>
 
 namespace nova {
 
-// Scene names of a built-in split; throws nova::Error for an unknown split or for
-// train/val/test, saying to pass --scenes.
+// Scene names of a built-in split, in scene-number order; throws nova::Error for any other
+// split, saying to pass --scenes.
 std::vector<std::string> nuscenes_split_scenes(const std::string& split);
 
 // The devkit's split ↔ version check: mini_* needs a *mini version, train/val a *trainval one,
