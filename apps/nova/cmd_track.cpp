@@ -75,6 +75,8 @@ int run_track(int argc, char** argv) {
   if (rs.scorer_failures > 0)
     std::fprintf(stderr, "nova track: warning: the scorer failed on %ld frames (first: %s); their tracks were left unmatched\n",
                  rs.scorer_failures, rs.first_scorer_error.c_str());
+  if (const std::string summary = setup.scorer->run_summary(); !summary.empty())
+    std::fprintf(stderr, "# %s\n", summary.c_str());
   format->write_results(args.get("out"), args.get("data"), results);
   std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
                sequences.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());

@@ -100,6 +100,8 @@ TEST(PriorFusedScorer, ZeroWeightAndVetoIsThePriorBitForBit) {
   EXPECT_GT(f->stats().refined, 20);
   EXPECT_EQ(f->stats().vetoed, 0);
   EXPECT_EQ(f->name(), "table+kinematic");
+  EXPECT_EQ(f->run_summary(), "table scored " + std::to_string(f->stats().refined) +
+                                  " pairs the kinematic scorer accepted and vetoed 0 (0.0 %)");
 }
 
 TEST(PriorFusedScorer, RefinerIsAskedOnlyAboutCellsThePriorAccepts) {
@@ -181,6 +183,8 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
   auto veto = fused([](int id, double x) { return id == 1 && x > 11.5 ? 0.01 : 1.0; }, PriorFusion{0.0, 0.05});
   const auto out = run(*veto, frames());
   EXPECT_EQ(veto->stats().vetoed, 2);
+  EXPECT_EQ(veto->stats().refined, 3);  // frame 1: the one cell; frame 2: A and B
+  EXPECT_EQ(veto->run_summary(), "table scored 3 pairs the kinematic scorer accepted and vetoed 2 (66.7 %)");
   int born = 0;
   for (const auto& o : out.back()) born += o.track_id > 1;
   EXPECT_EQ(born, 2);

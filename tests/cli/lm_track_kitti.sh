@@ -37,6 +37,9 @@ track_and_check() {
 # Measured at commit on 0011 + 0017 (the kinematic tracker: Car 87.95, Pedestrian 76.00, Cyclist 47.45):
 # default Car 88.54, Pedestrian 76.00, Cyclist 47.45; motion-gated 87.99, 75.99, 47.50.
 track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08}" "Car 88.0" "Pedestrian 75.0" "Cyclist 45.0"
+# The LM did take part: it was asked about the kinematic scorer's pairs and vetoed some (27 of 5374 at commit).
+grep -Eq "^# lm scored [0-9]{4,} pairs the kinematic scorer accepted and vetoed [1-9][0-9]* " "$tmp/track.txt" \
+  || fail "no LM summary: $(grep '^# lm' "$tmp/track.txt")"
 track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 87.0" "Pedestrian 74.0" "Cyclist 45.0"
 # The faithful preset: no class gate, no motion model (first frames only: it scores every pair).
 printf "0017 empty 000000 000010\n" > "$tmp/data/seqmap.txt"

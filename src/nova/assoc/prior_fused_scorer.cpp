@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "nova/core/error.hpp"
 
@@ -62,6 +63,13 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       scores.set(r, c, f);
     }
   }
+}
+
+std::string PriorFusedScorer::run_summary() const {
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.1f", stats_.refined > 0 ? 100.0 * stats_.vetoed / stats_.refined : 0.0);
+  return refiner_->name() + " scored " + std::to_string(stats_.refined) + " pairs the " + prior_->name() +
+         " scorer accepted and vetoed " + std::to_string(stats_.vetoed) + " (" + pct + " %)";
 }
 
 void PriorFusedScorer::on_match(Track& track, const Detection& det) {

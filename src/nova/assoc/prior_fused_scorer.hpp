@@ -49,6 +49,9 @@ class PriorFusedScorer : public PairScorer {
     return prior_->yes_threshold(track_label);
   }
 
+  // "lm scored 1234 pairs the kinematic scorer accepted and vetoed 10 (0.8 %)".
+  std::string run_summary() const override;
+
   const PriorFusionStats& stats() const { return stats_; }
   PairScorer& prior() { return *prior_; }
   PairScorer& refiner() { return *refiner_; }

@@ -92,6 +92,8 @@ class PairScorer {
   // kinematic scorer maps AB3DMOT's per-class GIoU / distance thresholds); nullopt = use the
   // tracker config's yes_threshold.
   virtual std::optional<double> yes_threshold(const std::string& track_label) const { return std::nullopt; }
+  // One line on what the scorer did over the run so far (printed by `nova track`); "" = nothing.
+  virtual std::string run_summary() const { return ""; }
 };
 
 }  // namespace nova
