@@ -53,6 +53,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
         ++stats_.vetoed;
         continue;
       }
+      if (fusion_.weight == 0) continue;  // veto only: the prior's p stays exactly as it was
       // The prior's margin above its threshold, as a fraction of the room up to 1, shrinks by
       // weight · (1 − q) but stays >= 0: the refiner re-ranks, and only the veto rejects.
       const double room = 1.0 - thr;
