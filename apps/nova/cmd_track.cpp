@@ -4,7 +4,9 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/assoc/scorer_registry.hpp"
+#include "nova/core/parse.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/dataset_format.hpp"
 #include "nova/data/preset.hpp"
@@ -23,6 +25,7 @@ int run_track(int argc, char** argv) {
       .option("model", "DIR", "model directory (language-model scorer)")
       .option("adapter", "DIR", "LoRA adapter directory (language-model scorer)")
       .option("scorer-opt", "K=V,...", "extra scorer options")
+      .option("pair-log", "CSV", "write every pair the LM was asked about on the kinematic prior (with both p's)")
       .flag("quiet", "no per-sequence progress");
   if (!args.parse(argc, argv)) return 0;
 
@@ -35,6 +38,11 @@ int run_track(int argc, char** argv) {
     if (args.has(k)) ctx.options[k] = args.get(k);
   if (args.has("scorer-opt")) nova::parse_scorer_options(args.get("scorer-opt"), "nova track: --scorer-opt", ctx.options);
   nova::ScorerSetup setup = nova::make_scorer(args.get("scorer"), ctx);
+  auto* fused = dynamic_cast<nova::PriorFusedScorer*>(setup.scorer.get());
+  if (args.has("pair-log")) {
+    if (!fused) throw nova::Error("--pair-log: needs a scorer on a prior (the lm scorer with lm.kinematic_prior)");
+    fused->keep_pair_log(true);
+  }
 
   // Read (and validate) all input before printing anything, so bad input gets one line of error.
   nova::DatasetReadOptions ro;
@@ -78,6 +86,8 @@ int run_track(int argc, char** argv) {
   if (const std::string summary = setup.scorer->run_summary(); !summary.empty())
     std::fprintf(stderr, "# %s\n", summary.c_str());
   format->write_results(args.get("out"), args.get("data"), results);
+  if (args.has("pair-log"))
+    nova::write_file_atomic(args.get("pair-log"), nova::PriorFusedScorer::pair_log_header() + fused->pair_log());
   std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
                sequences.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());
   return 0;

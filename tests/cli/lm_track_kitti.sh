@@ -41,6 +41,19 @@ track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08}" "C
 grep -Eq "^# lm scored [0-9]{4,} pairs the kinematic scorer accepted and vetoed [1-9][0-9]* " "$tmp/track.txt" \
   || fail "no LM summary: $(grep '^# lm' "$tmp/track.txt")"
 track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 87.0" "Pedestrian 74.0" "Cyclist 45.0"
+# --pair-log: one CSV row per pair the LM was asked about (first frames of 0017 only); the LM
+# alone has no prior, so there it is a one-line error and nothing is written.
+printf "0017 empty 000000 000010\n" > "$tmp/data/seqmap.txt"
+"$nova" track --config configs/kitti.yaml --data "$tmp/data" --out "$tmp/pl" --scorer lm --pair-log "$tmp/pairs.csv" \
+  > "$tmp/pl.txt" 2>&1 || fail "pair log: $(tail -3 "$tmp/pl.txt")"
+n=$(sed -n 's/^# lm scored \([0-9]*\) pairs.*/\1/p' "$tmp/pl.txt")
+[ -n "$n" ] && [ "$n" -gt 0 ] || fail "no pair count: $(grep '^# lm' "$tmp/pl.txt")"
+head -1 "$tmp/pairs.csv" | grep -q "^sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed," || fail "pair log header"
+[ $(($(wc -l < "$tmp/pairs.csv") - 1)) -eq "$n" ] || fail "pair log rows $(wc -l < "$tmp/pairs.csv") for $n pairs"
+"$nova" track --config configs/kitti_lm_motion_gated.yaml --data "$tmp/data" --out "$tmp/pl2" --scorer lm \
+  --pair-log "$tmp/pairs2.csv" 2> "$tmp/err.txt"; rc=$?
+[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && [ ! -e "$tmp/pairs2.csv" ] \
+  || fail "pair log without a prior: exit $rc, $(cat "$tmp/err.txt")"
 # The faithful preset: no class gate, no motion model (first frames only: it scores every pair).
 printf "0017 empty 000000 000010\n" > "$tmp/data/seqmap.txt"
 "$nova" track --config configs/kitti_nova_release.yaml --data "$tmp/data" --out "$tmp/rel" --scorer lm \

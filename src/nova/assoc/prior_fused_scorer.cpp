@@ -16,7 +16,12 @@ PriorFusedScorer::PriorFusedScorer(std::unique_ptr<PairScorer> prior, std::uniqu
   if (!(fusion_.veto >= 0 && fusion_.veto <= 1)) throw Error("prior fusion: veto must be in [0, 1]");
 }
 
+const char* PriorFusedScorer::pair_log_header() {
+  return "sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y\n";
+}
+
 void PriorFusedScorer::begin_sequence(const std::string& name) {
+  sequence_ = name;
   prior_->begin_sequence(name);
   refiner_->begin_sequence(name);
 }
@@ -48,6 +53,16 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
       ++stats_.refined;
       const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
+      if (log_on_) {
+        const Track& t = *req.tracks[r];
+        const Detection& d = req.detections[c];
+        char row[256];
+        std::snprintf(row, sizeof row, ",%d,%d,%d,%s,%.6f,%.6f,%d,%.3f,%.3f,%.3f,%.3f\n", req.frame, t.id, c,
+                      d.label.c_str(), scores.at(r, c), q, q < fusion_.veto ? 1 : 0, t.predicted.x, t.predicted.y,
+                      d.box.x, d.box.y);
+        log_ += sequence_;
+        log_ += row;
+      }
       if (q < fusion_.veto) {
         scores.clear(r, c);
         ++stats_.vetoed;

@@ -16,6 +16,8 @@
 // motion prior is measured against the prior alone (docs/lm_tracking.md).
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "nova/track/pair_scorer.hpp"
 
@@ -53,6 +55,15 @@ class PriorFusedScorer : public PairScorer {
   std::string run_summary() const override;
 
   const PriorFusionStats& stats() const { return stats_; }
+
+  // Keeps one CSV row per cell the refiner was asked about (`nova track --pair-log`), for
+  // studying its decisions against ground truth:
+  //   sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y
+  // detection = the column (the frame's detection after the tracker's score filter), track_* =
+  // the prior's predicted centre, det_* = the detection's centre [m].
+  void keep_pair_log(bool on) { log_on_ = on; }
+  const std::string& pair_log() const { return log_; }
+  static const char* pair_log_header();
   PairScorer& prior() { return *prior_; }
   PairScorer& refiner() { return *refiner_; }
 
@@ -62,6 +73,9 @@ class PriorFusedScorer : public PairScorer {
   PriorFusionStats stats_;
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
+  bool log_on_ = false;
+  std::string sequence_;   // for the pair log
+  std::string log_;
 };
 
 }  // namespace nova
