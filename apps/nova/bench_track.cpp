@@ -95,8 +95,7 @@ int run_bench_track(int argc, char** argv) {
   if (fused)
     std::printf("  %-52s %8.1f pairs/frame scored by %s, %.1f%% of them vetoed\n", "",
                 main_run.frames > 0 ? static_cast<double>(fused->stats().refined) / main_run.frames : 0.0,
-                fused->refiner().name().c_str(),
-                fused->stats().refined > 0 ? 100.0 * fused->stats().vetoed / fused->stats().refined : 0.0);
+                fused->refiner().name().c_str(), fused->stats().vetoed_percent());
   std::fflush(stdout);
 
   const double base_s = args.get_double("baseline-seconds");

@@ -8,12 +8,17 @@
 
 namespace nova {
 
+std::string prior_fusion_error(const PriorFusion& f) {
+  if (!(f.weight >= 0) || !std::isfinite(f.weight)) return "weight: must be >= 0";
+  if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
+  return "";
+}
+
 PriorFusedScorer::PriorFusedScorer(std::unique_ptr<PairScorer> prior, std::unique_ptr<PairScorer> refiner,
                                    PriorFusion fusion)
     : prior_(std::move(prior)), refiner_(std::move(refiner)), fusion_(fusion) {
   if (!prior_ || !refiner_) throw Error("PriorFusedScorer: prior and refiner are both required");
-  if (!(fusion_.weight >= 0) || !std::isfinite(fusion_.weight)) throw Error("prior fusion: weight must be >= 0");
-  if (!(fusion_.veto >= 0 && fusion_.veto <= 1)) throw Error("prior fusion: veto must be in [0, 1]");
+  if (const std::string e = prior_fusion_error(fusion_); !e.empty()) throw Error("prior fusion: " + e);
 }
 
 const char* PriorFusedScorer::pair_log_header() {
@@ -35,9 +40,10 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refine_mask_.rows = rows;
   refine_mask_.cols = cols;
   refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
+  row_threshold_.resize(static_cast<std::size_t>(rows));
   std::size_t asked = 0;
   for (int r = 0; r < rows; ++r) {
-    const double thr = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
+    const double thr = row_threshold_[r] = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
     for (int c = 0; c < cols; ++c) {
       if (!scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
       refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
@@ -48,7 +54,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refined_.reset(rows, cols);
   refiner_->score(ScoreRequest{req.frame, req.tracks, req.detections, &refine_mask_}, refined_);
   for (int r = 0; r < rows; ++r) {
-    const double thr = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
+    const double thr = row_threshold_[r];
     for (int c = 0; c < cols; ++c) {
       if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
       ++stats_.refined;
@@ -83,7 +89,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
 
 std::string PriorFusedScorer::run_summary() const {
   char pct[32];
-  std::snprintf(pct, sizeof pct, "%.1f", stats_.refined > 0 ? 100.0 * stats_.vetoed / stats_.refined : 0.0);
+  std::snprintf(pct, sizeof pct, "%.1f", stats_.vetoed_percent());
   return refiner_->name() + " scored " + std::to_string(stats_.refined) + " pairs the " + prior_->name() +
          " scorer accepted and vetoed " + std::to_string(stats_.vetoed) + " (" + pct + " %)";
 }

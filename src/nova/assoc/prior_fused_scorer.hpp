@@ -27,11 +27,14 @@ struct PriorFusion {
   double weight = 0;  // fraction of the prior's margin taken off per unit of (1 − p_refiner), >= 0
   double veto = 0;    // p_refiner below this makes the cell infeasible, in [0, 1]
 };
+// "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
+std::string prior_fusion_error(const PriorFusion& f);
 
 // Per-run counts of what the refiner did (cells of the prior it was asked about, and changed).
 struct PriorFusionStats {
   std::int64_t refined = 0;  // cells scored by the refiner
   std::int64_t vetoed = 0;   // of those, made infeasible
+  double vetoed_percent() const { return refined > 0 ? 100.0 * static_cast<double>(vetoed) / refined : 0.0; }
 };
 
 class PriorFusedScorer : public PairScorer {
@@ -73,6 +76,7 @@ class PriorFusedScorer : public PairScorer {
   PriorFusionStats stats_;
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
+  std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
   bool log_on_ = false;
   std::string sequence_;   // for the pair log
   std::string log_;

@@ -1,6 +1,5 @@
 #include "nova/assoc/lm/lm_config.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -65,8 +64,7 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
     PriorFusion f;
     read_optional(kp, "weight", f.weight, path, where);
     read_optional(kp, "veto", f.veto, path, where);
-    if (!(f.weight >= 0) || !std::isfinite(f.weight)) throw Error(path + ": " + where + ".weight: must be >= 0");
-    if (!(f.veto >= 0 && f.veto <= 1)) throw Error(path + ": " + where + ".veto: must be in [0, 1]");
+    if (const std::string e = prior_fusion_error(f); !e.empty()) throw Error(path + ": " + where + "." + e);
     c.kinematic_prior = f;
   }
   // A relative model path in a preset is relative to the repository root the preset lives in

@@ -13,12 +13,12 @@
 //     threads: 0                   # torch intra-op threads, 0 = all cores
 //     max_tokens_per_forward: 6144 # fast-path batch budget (rows × padded row length)
 //     max_candidates_per_row: 48   # candidates of one track sharing one history row
-//     kinematic_prior:             # optional (ours): the LM refines the kinematic scorer
-//       weight: 0.1                #   p = p_kinematic − weight · (1 − p_yes) on the cells the
-//       veto: 0.05                 #   kinematic scorer accepts; p_yes < veto makes a cell infeasible
-//                                  #   (assoc/prior_fused_scorer.hpp). The tracker settings are then
-//                                  #   the kinematic scorer's (tracker: + kinematic.tracker:), with
-//                                  #   lm.tracker: on top.
+//     kinematic_prior:             # optional (ours): the LM refines the kinematic scorer on the
+//       weight: 0                  #   cells it accepts: p_yes < veto makes a cell infeasible, and
+//       veto: 0.08                 #   weight > 0 shrinks the kinematic margin above its threshold by
+//                                  #   weight · (1 − p_yes) (assoc/prior_fused_scorer.hpp). The tracker
+//                                  #   settings are then the kinematic scorer's (tracker: +
+//                                  #   kinematic.tracker:), with lm.tracker: on top.
 //     tracker: {...}               # overrides of the tracker section for this scorer
 // Command-line scorer options (`--scorer-opt k=v,...`) override the same keys (bf16, threads,
 // hybrid, geometry, max_tokens_per_forward, max_candidates_per_row).
@@ -27,7 +27,6 @@
 #include <string>
 
 #include "nova/assoc/prior_fused_scorer.hpp"
-
 #include "nova/data/preset.hpp"
 #include "nova/model/nova_head_scorer.hpp"
 
