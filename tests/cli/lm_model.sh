@@ -31,10 +31,8 @@ head -c 1000 "$tmp/tiny/model.safetensors" > "$tmp/broken/model.safetensors"
 "$nova" model info --model "$tmp/broken" 2> "$tmp/err.txt"; rc=$?
 [ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] || fail "broken checkpoint: exit $rc, $(cat "$tmp/err.txt")"
 
-kitti="$shared/kitti-tracking-train"
-[ -f "$kitti/seqmap.txt" ] || { echo "no KITTI data"; exit 77; }
-mkdir -p "$tmp/data"
-for d in calib detections label_02; do ln -s "$kitti/$d" "$tmp/data/$d"; done
+source "$src/tests/cli/lib/kitti_subset.sh"
+kitti_subset "$shared" "$tmp/data"
 echo "0003 empty 000000 000008" > "$tmp/data/seqmap.txt"
 "$nova" track --config "$src/configs/kitti.yaml" --data "$tmp/data" --out "$tmp/out" --scorer lm \
   --model "$tmp/tiny" > "$tmp/track.txt" 2>&1 || fail "track: $(tail -3 "$tmp/track.txt")"

@@ -11,11 +11,8 @@ nova="$1"; src="$2"; shared="$3"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 "$nova" version | grep -q "language-model scorer: built" || { echo "built without libtorch"; exit 77; }
-kitti="$shared/kitti-tracking-train"
-[ -f "$kitti/seqmap.txt" ] || { echo "no KITTI data"; exit 77; }
-kitti=$(cd "$kitti" && pwd)
-mkdir -p "$tmp/data"
-for d in calib detections label_02; do ln -s "$kitti/$d" "$tmp/data/$d"; done
+source "$src/tests/cli/lib/kitti_subset.sh"
+kitti_subset "$shared" "$tmp/data"
 printf "0011 empty 000000 000373\n0017 empty 000000 000145\n" > "$tmp/data/seqmap.txt"
 cd "$src"  # the preset names the bundled model relative to the repository
 # track_and_check PRESET EXPECTED-LINE "Class floor" ...

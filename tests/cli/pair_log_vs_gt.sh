@@ -10,11 +10,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 "$nova" version | grep -q "language-model scorer: built" || { echo "built without libtorch"; exit 77; }
 command -v python3 > /dev/null || { echo "no python3"; exit 77; }
-kitti="$shared/kitti-tracking-train"
-[ -f "$kitti/seqmap.txt" ] || { echo "no KITTI data"; exit 77; }
-kitti=$(cd "$kitti" && pwd)
-mkdir -p "$tmp/data"
-for d in calib detections label_02; do ln -s "$kitti/$d" "$tmp/data/$d"; done
+source "$src/tests/cli/lib/kitti_subset.sh"
+kitti_subset "$shared" "$tmp/data"
 printf "0011 empty 000000 000100\n" > "$tmp/data/seqmap.txt"
 cd "$src"
 "$nova" track --config configs/kitti.yaml --data "$tmp/data" --out "$tmp/out" --scorer lm --pair-log "$tmp/pairs.csv" \
