@@ -1,7 +1,8 @@
 // PriorFusedScorer (a refiner on top of the kinematic prior): with weight = veto = 0 the tracker
 // is the prior's tracker bit for bit; the refiner is asked only about cells the prior accepts;
 // hand-computed fused values; the floor keeps accepted cells accepted (float rounding included);
-// the veto rejects; a strong "No" re-ranks the prior's two candidates; bad settings are errors.
+// the veto rejects; veto_margin spares the cells the prior is sure of; a strong "No" re-ranks the
+// prior's two candidates; bad settings are errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -204,6 +205,56 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
   EXPECT_EQ(born, 2);
 }
 
+TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
+  // One car track, two candidates the prior accepts: p 0.45 (margin (0.45 − 0.4) / 0.6 = 0.083,
+  // boxes that barely overlap) and p 0.9 (margin 0.833). The refiner says "No" (0.1) to both.
+  struct TwoCellPrior : KinematicScorer {
+    using KinematicScorer::KinematicScorer;
+    void predict(std::span<Track* const>, int) override {}
+    void score(const ScoreRequest&, PairScores& s) override {
+      s.set(0, 0, 0.45f);
+      s.set(0, 1, 0.9f);
+    }
+  };
+  auto score = [](PriorFusion f, std::vector<std::pair<int, int>>& asked, PairScores& s) {
+    auto refiner = std::make_unique<TableRefiner>();
+    refiner->p = [](int, double) { return 0.1; };
+    refiner->asked = &asked;
+    PriorFusedScorer fused(std::make_unique<TwoCellPrior>(kitti_like()), std::move(refiner), f);
+    Track t;
+    t.id = 1;
+    t.label = "car";
+    const Track* rows[] = {&t};
+    const Detection d[] = {det(0, 0), det(1, 0)};
+    GateMask g{1, 2, {1, 1}};
+    s.reset(1, 2);
+    fused.score(ScoreRequest{0, rows, std::span<const Detection>(d, 2), &g}, s);
+    return fused.stats();
+  };
+  std::vector<std::pair<int, int>> asked;
+  PairScores s;
+  // Veto only (weight 0), veto_margin 0.17: the sure cell is not even asked about and keeps its p.
+  PriorFusionStats st = score(PriorFusion{0.0, 0.5, 0.17}, asked, s);
+  EXPECT_EQ(asked, (std::vector<std::pair<int, int>>{{1, 0}}));
+  EXPECT_EQ(st.refined, 1);
+  EXPECT_EQ(st.vetoed, 1);
+  EXPECT_FALSE(s.was_evaluated(0, 0));  // vetoed
+  EXPECT_FLOAT_EQ(s.at(0, 1), 0.9f);
+  // With weight 0.5 both are asked; only the unsure one is vetoed, the sure one is re-ranked:
+  // 0.4 + max(0, 0.8333 − 0.5 · 0.9) · 0.6 = 0.63.
+  asked.clear();
+  st = score(PriorFusion{0.5, 0.5, 0.17}, asked, s);
+  EXPECT_EQ(asked.size(), 2u);
+  EXPECT_EQ(st.vetoed, 1);
+  EXPECT_FALSE(s.was_evaluated(0, 0));
+  EXPECT_NEAR(s.at(0, 1), 0.63, 1e-6);
+  // veto_margin 1 (the default): the veto applies to both.
+  asked.clear();
+  st = score(PriorFusion{0.0, 0.5}, asked, s);
+  EXPECT_EQ(st.vetoed, 2);
+  EXPECT_FALSE(s.was_evaluated(0, 1));
+}
+
 TEST(PriorFusedScorer, BadSettingsAreErrors) {
   auto make = [](PriorFusion f) {
     return PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), f);
@@ -211,5 +262,7 @@ TEST(PriorFusedScorer, BadSettingsAreErrors) {
   EXPECT_THROW(make(PriorFusion{-0.1, 0}), Error);
   EXPECT_THROW(make(PriorFusion{NAN, 0}), Error);
   EXPECT_THROW(make(PriorFusion{0, 1.5}), Error);
+  EXPECT_THROW(make(PriorFusion{0, 0.1, -0.1}), Error);
+  EXPECT_THROW(make(PriorFusion{0, 0.1, NAN}), Error);
   EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
 }

@@ -11,6 +11,7 @@ namespace nova {
 std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.weight >= 0) || !std::isfinite(f.weight)) return "weight: must be >= 0";
   if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
+  if (!(f.veto_margin >= 0 && f.veto_margin <= 1)) return "veto_margin: must be in [0, 1]";
   return "";
 }
 
@@ -31,6 +32,12 @@ void PriorFusedScorer::begin_sequence(const std::string& name) {
   refiner_->begin_sequence(name);
 }
 
+// The prior's margin above its threshold, as a fraction of the room up to 1 (1 when there is no room).
+double PriorFusedScorer::margin(double p_prior, double thr) const {
+  const double room = 1.0 - thr;
+  return room > 0 ? (p_prior - thr) / room : 1.0;
+}
+
 // Only the prior predicts: Track::predicted is its motion model's box.
 void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) { prior_->predict(tracks, frame); }
 
@@ -46,6 +53,8 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
     const double thr = row_threshold_[r] = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
     for (int c = 0; c < cols; ++c) {
       if (!scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
+      // Veto only: a cell the veto cannot touch needs no p_yes.
+      if (fusion_.weight == 0 && !(margin(scores.at(r, c), thr) <= fusion_.veto_margin)) continue;
       refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
       ++asked;
     }
@@ -59,17 +68,19 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
       ++stats_.refined;
       const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
+      const double m = margin(scores.at(r, c), thr);
+      const bool veto = q < fusion_.veto && m <= fusion_.veto_margin;
       if (log_on_) {
         const Track& t = *req.tracks[r];
         const Detection& d = req.detections[c];
         char row[256];
         std::snprintf(row, sizeof row, ",%d,%d,%d,%s,%.6f,%.6f,%d,%.3f,%.3f,%.3f,%.3f\n", req.frame, t.id, c,
-                      d.label.c_str(), scores.at(r, c), q, q < fusion_.veto ? 1 : 0, t.predicted.x, t.predicted.y,
+                      d.label.c_str(), scores.at(r, c), q, veto ? 1 : 0, t.predicted.x, t.predicted.y,
                       d.box.x, d.box.y);
         log_ += sequence_;
         log_ += row;
       }
-      if (q < fusion_.veto) {
+      if (veto) {
         scores.clear(r, c);
         ++stats_.vetoed;
         continue;
@@ -77,9 +88,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (fusion_.weight == 0) continue;  // veto only: the prior's p stays exactly as it was
       // The prior's margin above its threshold, as a fraction of the room up to 1, shrinks by
       // weight · (1 − q) but stays >= 0: the refiner re-ranks, and only the veto rejects.
-      const double room = 1.0 - thr;
-      const double margin = room > 0 ? (scores.at(r, c) - thr) / room : 0.0;
-      const double fused = thr + std::max(0.0, margin - fusion_.weight * (1.0 - q)) * room;
+      const double fused = thr + std::max(0.0, m - fusion_.weight * (1.0 - q)) * (1.0 - thr);
       float f = static_cast<float>(fused);
       while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);  // float rounding must not drop it
       scores.set(r, c, f);

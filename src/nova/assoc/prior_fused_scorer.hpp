@@ -5,8 +5,10 @@
 // is updated on matches, reports the boxes and states the per-class match thresholds, so with
 // weight = veto = 0 the fused tracker is the prior's tracker, bit for bit. The refiner (the
 // language model) is asked only about the cells the prior would accept (p_prior >= the prior's
-// threshold for the track's class), and changes them:
-//   p_refiner <  veto  → the cell becomes infeasible (a clear "No" overrules the geometry);
+// threshold t for the track's class; with weight 0, only those with margin m <= veto_margin,
+// m defined below), and changes them:
+//   p_refiner <  veto and m <= veto_margin
+//                      → the cell becomes infeasible (a clear "No" overrules weak geometry);
 //   otherwise          → the prior's margin above its threshold t, m = (p_prior − t) / (1 − t),
 //                        becomes max(0, m − weight · (1 − p_refiner)), and p = t + m · (1 − t).
 // Margins keep the weight independent of the prior's metric (GIoU maps to p in [0, 1], a 2 m
@@ -26,6 +28,11 @@ namespace nova {
 struct PriorFusion {
   double weight = 0;  // fraction of the prior's margin taken off per unit of (1 − p_refiner), >= 0
   double veto = 0;    // p_refiner below this makes the cell infeasible, in [0, 1]
+  // The veto applies only where the prior's margin m = (p_prior − t) / (1 − t) is <= this, in
+  // [0, 1]; 1 = everywhere. Where the prior is sure (boxes that overlap well) a "No" is more
+  // often wrong than right (docs/lm_tracking.md), and with weight 0 those cells are not even
+  // asked about, which saves the LM's time.
+  double veto_margin = 1;
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);
@@ -77,6 +84,7 @@ class PriorFusedScorer : public PairScorer {
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
+  double margin(double p_prior, double threshold) const;
   bool log_on_ = false;
   std::string sequence_;   // for the pair log
   std::string log_;
