@@ -24,6 +24,12 @@ tracker:
   lost_score: 0
   classes:
     pedestrian: {detection_threshold: 0.06}
+  # Every row of a track carries the track's mean score, rounded to 1/64 (ours, for every scorer of
+  # this preset): the protocol ranks tracks by that mean, and the reference's repeated
+  # re-averaging of unrounded means drifts by ulps and drops tracks at their own threshold, which
+  # moved sAMOTA by up to 1.4 (car) and 4.6 (pedestrian) on the dev sequences between outputs
+  # that rank tracks the same (docs/lm_tracking.md). `frame` keeps the per-frame scores (online).
+  output_score: track_mean
 
 # Kinematic baseline (AB3DMOT, KITTI, PointRCNN). Keys: src/nova/assoc/kinematic_config.hpp.
 # AB3DMOT's max_age counts "time since update < max_age"; ours removes once misses > max_age, so

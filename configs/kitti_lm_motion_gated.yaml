@@ -27,6 +27,7 @@ tracker:
   lost_score: 0
   classes:
     pedestrian: {detection_threshold: 0.06}
+  output_score: track_mean   # as configs/kitti.yaml: each track's mean score, exact under re-averaging
 
 # Kinematic baseline (AB3DMOT, KITTI, PointRCNN). Keys: src/nova/assoc/kinematic_config.hpp.
 # AB3DMOT's max_age counts "time since update < max_age"; ours removes once misses > max_age, so

@@ -2,7 +2,8 @@
 # The bundled model (models/nova-tiny-kitti) tracks two dev sequences it was not trained on (0011:
 # cars, 0017: pedestrians + a cyclist) to the sAMOTA measured when it was committed, within a
 # small margin (docs/lm_tracking.md), with configs/kitti.yaml's default (the LM vetoing the
-# kinematic scorer's pairs) and with configs/kitti_lm_motion_gated.yaml; the faithful preset
+# kinematic scorer's pairs; at or above the kinematic scorer on every class there) and with
+# configs/kitti_lm_motion_gated.yaml; the faithful preset
 # (configs/kitti_nova_release.yaml) keeps the release's ungated settings.
 # Skipped without libtorch or the shared KITTI data.
 # usage: lm_track_kitti.sh <nova-binary> <source-dir> <shared-data-dir>
@@ -31,13 +32,26 @@ track_and_check() {
   done
   rm -rf "$tmp/out"
 }
-# Measured at commit on 0011 + 0017 (the kinematic tracker: Car 87.95, Pedestrian 76.00, Cyclist 47.45):
-# default Car 88.54, Pedestrian 76.00, Cyclist 47.45; motion-gated 87.99, 75.99, 47.50.
-track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08}" "Car 88.0" "Pedestrian 75.0" "Cyclist 45.0"
+# Measured at commit on 0011 + 0017, with track-mean output scores (the kinematic tracker: Car
+# 88.64, Pedestrian 80.73, Cyclist 47.45): default Car 89.02, Pedestrian 80.73, Cyclist 47.45;
+# motion-gated 88.76, 80.72, 47.50.
+track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1}" "Car 88.8" "Pedestrian 80.0" "Cyclist 45.0"
+grep -q "output_score: track_mean" "$tmp/track.txt" || fail "configs/kitti.yaml: track-mean output scores not in effect"
+cp "$tmp/eval.txt" "$tmp/eval_lm.txt"
+# The default LM setting is at or above the kinematic scorer on every class of this subset.
+"$nova" track --config configs/kitti.yaml --data "$tmp/data" --out "$tmp/kin" --scorer kinematic > "$tmp/kin.txt" 2>&1 \
+  || fail "kinematic: $(tail -3 "$tmp/kin.txt")"
+"$nova" eval --protocol kitti --config configs/kitti.yaml --gt "$tmp/data" --results "$tmp/kin" > "$tmp/eval_kin.txt" 2>&1 \
+  || fail "kinematic eval: $(tail -3 "$tmp/eval_kin.txt")"
+for c in Car Pedestrian Cyclist; do
+  l=$(awk -v c="$c" '$1 == c { print $2; exit }' "$tmp/eval_lm.txt")
+  k=$(awk -v c="$c" '$1 == c { print $2; exit }' "$tmp/eval_kin.txt")
+  [ -n "$l" ] && [ -n "$k" ] && awk -v l="$l" -v k="$k" 'BEGIN { exit !(l >= k) }' || fail "$c: lm $l below kinematic $k"
+done
 # The LM did take part: it was asked about the kinematic scorer's pairs and vetoed some (27 of 5374 at commit).
 grep -Eq "^# lm scored [0-9]{4,} pairs the kinematic scorer accepted and vetoed [1-9][0-9]* " "$tmp/track.txt" \
   || fail "no LM summary: $(grep '^# lm' "$tmp/track.txt")"
-track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 87.0" "Pedestrian 74.0" "Cyclist 45.0"
+track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 88.0" "Pedestrian 80.0" "Cyclist 45.0"
 # --pair-log: one CSV row per pair the LM was asked about (first frames of 0017 only); the LM
 # alone has no prior, so there it is a one-line error and nothing is written.
 printf "0017 empty 000000 000010\n" > "$tmp/data/seqmap.txt"

@@ -282,5 +282,16 @@ TEST(ClearMot, MeanOfMeansDriftDropsTheThresholdTrack) {
   EXPECT_EQ(b.run(0.7).tp, 30);
 }
 
+TEST(ClearMot, TrackMeanOutputScoresDoNotDrift) {
+  // The same track written with tracker.output_score: track_mean (0.7 rounded to 45/64,
+  // track/track_mean_scores.hpp): the sequential re-averaging gives the value back on every pass,
+  // so the track is kept at its own threshold.
+  std::vector<int> ids(30, 5);
+  ClearMotEvaluator a({single_track(ids, 0.9, 0.703125)});
+  a.run();
+  EXPECT_EQ(a.last_tp_scores().front(), 0.703125);
+  for (int pass = 0; pass < 40; ++pass) ASSERT_EQ(a.run(0.703125).tp, 30) << "pass " << pass;
+}
+
 }  // namespace
 }  // namespace nova

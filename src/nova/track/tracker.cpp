@@ -6,6 +6,7 @@
 
 #include "nova/core/iou.hpp"
 #include "nova/track/gating.hpp"
+#include "nova/track/track_mean_scores.hpp"
 
 namespace nova {
 
@@ -260,6 +261,7 @@ SequenceResult Tracker::run(const Sequence& sequence) {
   res.name = sequence.name;
   res.frames.resize(sequence.frames.size());
   for (std::size_t i = 0; i < sequence.frames.size(); ++i) res.frames[i] = step(sequence.frames[i]);
+  if (config_.output_score == OutputScore::TrackMean) write_track_mean_scores(res);
   return res;
 }
 

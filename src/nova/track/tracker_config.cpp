@@ -166,7 +166,7 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
                           TrackerConfig& config) {
   if (!node || node.IsNull()) return;
   std::vector<std::string> allowed = {"history", "class_gate", "rule", "distance_weight", "motion",
-                                      "report", "warmup_output", "classes"};
+                                      "report", "warmup_output", "output_score", "classes"};
   allowed.insert(allowed.end(), kClassKeys.begin(), kClassKeys.end());
   check_known_keys(node, path, where, allowed);
 
@@ -197,6 +197,12 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
   if (config.report_state && config.motion != MotionModel::ConstantVelocity)
     throw key_error(path, where, "report", "state needs motion: constant_velocity (there is no state to report)");
   if (node["warmup_output"]) config.warmup_output = read_bool(node["warmup_output"], path, where, "warmup_output");
+  if (node["output_score"]) {
+    const std::string s = read_string(node["output_score"], path, where, "output_score");
+    if (s == "frame") config.output_score = OutputScore::Frame;
+    else if (s == "track_mean") config.output_score = OutputScore::TrackMean;
+    else throw key_error(path, where, "output_score", "expected frame or track_mean, got '" + s + "'");
+  }
   // Top-level class keys set the defaults and override every class set by an earlier layer.
   apply_class_keys(node, path, where, config.defaults);
   for (auto& [_, c] : config.classes) apply_class_keys(node, path, where, c);
@@ -229,6 +235,7 @@ std::string format_tracker_config(const TrackerConfig& c) {
   o << "  motion: " << to_string(c.motion) << "\n";
   o << "  report: " << (c.report_state ? "state" : "detection") << "\n";
   o << "  warmup_output: " << (c.warmup_output ? "true" : "false") << "\n";
+  o << "  output_score: " << (c.output_score == OutputScore::TrackMean ? "track_mean" : "frame") << "\n";
   format_class(o, c.defaults, "  ");
   if (!c.classes.empty()) {
     o << "  classes:\n";

@@ -28,6 +28,10 @@
 //     hit_cap: 1
 //     confirm_score: none        # a matched detection scoring >= this confirms the track at once
 //     warmup_output: false       # AB3DMOT: report tentative tracks while frame <= min_hits
+//     output_score: frame        # frame: each row keeps the score reported at its frame (online);
+//                                # track_mean: every row of a track gets the track's mean over the
+//                                # sequence, rounded to 1/64, so the protocol's re-averaging is
+//                                # exact (ours, offline; track/track_mean_scores.hpp)
 //     classes:                   # per-class overrides of the per-class keys (all but history,
 //                                # class_gate, rule, distance_weight, warmup_output)
 //       pedestrian: {detection_threshold: 0.06}
@@ -47,6 +51,10 @@ enum class MotionModel {
 enum class ReportedScore {
   Detection,  // the last matched detection's score
   Mean,       // mean score of the track's matched detections so far
+};
+enum class OutputScore {
+  Frame,      // each row: the score the tracker reported at that frame
+  TrackMean,  // each row: its track's mean over the sequence, on a dyadic step (offline)
 };
 enum class FeasibilityRule {
   YesThresholdBefore,  // NOVA: feasible iff p >= yes threshold; no threshold afterwards
@@ -83,6 +91,7 @@ struct TrackerConfig {
   MotionModel motion = MotionModel::None;
   bool report_state = false;            // report the CV Kalman state instead of the scorer's box
   bool warmup_output = false;
+  OutputScore output_score = OutputScore::Frame;
   ClassTrackerConfig defaults;
   std::map<std::string, ClassTrackerConfig> classes;  // full per-class settings (defaults + overrides)
 
