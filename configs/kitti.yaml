@@ -89,8 +89,9 @@ lm:
   # infeasible. weight > 0 would also let p_yes re-rank accepted pairs; 0 = veto only. Chosen on
   # the train sequences only (docs/lm_tracking.md). Other LM settings: configs/kitti_nova_release.yaml
   # (faithful: the LM alone, the release's tracker), configs/kitti_lm_motion_gated.yaml (the LM
-  # alone inside constant-velocity distance gates).
-  kinematic_prior: {weight: 0, veto: 0.08}
+  # alone inside constant-velocity distance gates). veto_margin < 1 would veto only where the
+  # kinematic margin is small (boxes that barely overlap); 1 = everywhere, as chosen.
+  kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1}
 
 # Training (DESIGN.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
 # are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from
