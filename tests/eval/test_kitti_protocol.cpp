@@ -234,6 +234,39 @@ TEST(KittiProtocol, NoPredictionsScoreZeroAndMissingFilesAreNoted) {
   EXPECT_EQ(rep.sequences.size(), 2u);
 }
 
+TEST(KittiProtocol, DriftingTrackMeanIsNotedAndExactMeansDoNotDrift) {
+  // One car tracked perfectly for 30 frames. Scored 0.7 in every row, its mean drifts down under
+  // the reference's sequential re-averaging and the track is dropped at its own threshold; the
+  // note says so and names the fix. Scored 45/64 (what tracker.output_score: track_mean writes),
+  // both summations agree. (One constant-score track samples 29 of the 40 recall levels: 72.5 %.)
+  for (const double score : {0.7, 0.703125}) {
+    KittiDirs d(score == 0.7 ? "drift" : "exact");
+    d.seqmap("0000 empty 000000 000029\n");
+    std::string gt, res;
+    for (int f = 0; f < 30; ++f) {
+      gt += at(f, 0, 0).gt();
+      Row r = at(f, 5, 0);
+      r.score = score;
+      res += r.res();
+    }
+    d.labels("0000", gt);
+    d.result("0000", res);
+    const KittiEvalData data = load_kitti_eval_data(d.gt(), d.results());
+    const auto evs = evaluate_kitti(data, {});
+    const auto notes = kitti_summation_notes(data, evs, {});
+    if (score == 0.7) {
+      EXPECT_NEAR(evs[0].result.samota, 0.0, 1e-12);  // every sampled threshold is the drifting mean
+      ASSERT_EQ(notes.size(), 1u);
+      EXPECT_NE(notes[0].find("Car: sAMOTA 0.00"), std::string::npos) << notes[0];
+      EXPECT_NE(notes[0].find("vs 72.50"), std::string::npos) << notes[0];  // compensated: kept
+      EXPECT_NE(notes[0].find("output_score: track_mean"), std::string::npos) << notes[0];
+    } else {
+      EXPECT_NEAR(evs[0].result.samota, 0.725, 1e-12);
+      EXPECT_TRUE(notes.empty()) << notes[0];
+    }
+  }
+}
+
 TEST(KittiProtocol, TrackIdRepeatedInAFrameIsAnError) {
   KittiDirs d("dup");
   d.seqmap("0000 empty 000000 000000\n");

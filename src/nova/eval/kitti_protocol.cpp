@@ -199,10 +199,11 @@ std::vector<std::string> kitti_summation_notes(const KittiEvalData& data, const 
     const double d = std::max({std::abs(alt.samota - cur.samota), std::abs(alt.amota - cur.amota),
                                std::abs(alt.amotp - cur.amotp), std::abs(alt.best.mota - cur.best.mota)});
     if (d <= 1e-6) continue;
-    char buf[320];
+    char buf[400];
     std::snprintf(buf, sizeof buf,
                   "%s: sAMOTA %.2f / AMOTA %.2f / MOTA %.2f (%s) vs %.2f / %.2f / %.2f (%s): AB3DMOT's own result "
-                  "depends on the Python running it (--score-sum)",
+                  "depends on the Python running it (--score-sum); exact track means (nova track's "
+                  "tracker.output_score: track_mean) make both agree",
                   kitti_class_display_name(ev.cls).c_str(), 100 * cur.samota, 100 * cur.amota, 100 * cur.best.mota,
                   mode(opt.summation), 100 * alt.samota, 100 * alt.amota, 100 * alt.best.mota, mode(other.summation));
     notes.push_back(buf);
