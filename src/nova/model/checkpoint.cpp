@@ -11,6 +11,10 @@ namespace nova::model {
 size_t load_parameters(torch::nn::Module& module, const std::vector<std::string>& files, const LoadOptions& opt) {
   std::vector<SafetensorsFile> opened;
   for (const auto& f : files) opened.push_back(SafetensorsFile::open(f));
+  return load_parameters(module, opened, opt);
+}
+
+size_t load_parameters(torch::nn::Module& module, const std::vector<SafetensorsFile>& opened, const LoadOptions& opt) {
   size_t loaded = 0;
   torch::NoGradGuard ng;
   for (auto& item : module.named_parameters(true)) {
@@ -28,8 +32,8 @@ size_t load_parameters(torch::nn::Module& module, const std::vector<std::string>
     }
     if (!info) {
       if (opt.may_be_missing && opt.may_be_missing(name)) continue;
-      throw Error((files.size() == 1 ? files[0] : "checkpoint (" + std::to_string(files.size()) + " files)") + ": " +
-                  key + ": missing");
+      throw Error((opened.size() == 1 ? opened[0].path() : "checkpoint (" + std::to_string(opened.size()) + " files)") +
+                  ": " + key + ": missing");
     }
     if (info->dtype != DType::F32 && info->dtype != DType::BF16 && info->dtype != DType::F16)
       throw Error(file->path() + ": " + key + ": dtype " + dtype_name(info->dtype) +

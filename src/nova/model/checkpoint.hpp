@@ -26,6 +26,8 @@ struct LoadOptions {
 // Returns how many parameters were loaded. Tensors in the files that match no parameter are
 // ignored (HF checkpoints carry e.g. rotary buffers or a tied lm_head copy).
 size_t load_parameters(torch::nn::Module& module, const std::vector<std::string>& files, const LoadOptions& opt);
+// The same from files already open (e.g. to read their metadata without parsing them twice).
+size_t load_parameters(torch::nn::Module& module, const std::vector<SafetensorsFile>& files, const LoadOptions& opt);
 
 // Writes the (selected) parameters as `dtype` (F32, BF16 or F16), keys = key_prefix + name.
 void save_parameters(torch::nn::Module& module, const std::string& path, DType dtype,

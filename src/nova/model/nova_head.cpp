@@ -20,12 +20,15 @@ constexpr const char* kFrameKey = "nova.geometry_frame";
 }
 
 void load_nova_head(NovaHead& head, const std::string& path) {
-  load_parameters(*head, {path}, LoadOptions{});
-  const SafetensorsFile file = SafetensorsFile::open(path);  // kept alive: metadata() is a reference into it
-  const auto& meta = file.metadata();
+  std::vector<SafetensorsFile> files;
+  files.push_back(SafetensorsFile::open(path));  // parsed once; metadata() is a reference into it
+  const auto& meta = files[0].metadata();
   const auto it = meta.find(kFrameKey);
-  head->geometry_frame = it == meta.end() ? GeometryFrame::Absolute
-                                          : parse_geometry_frame(it->second, path + ": __metadata__." + kFrameKey);
+  // The frame first: a bad value is an error before any weight is copied.
+  const GeometryFrame frame = it == meta.end() ? GeometryFrame::Absolute
+                                               : parse_geometry_frame(it->second, path + ": __metadata__." + kFrameKey);
+  load_parameters(*head, files, LoadOptions{});
+  head->geometry_frame = frame;
 }
 
 void save_nova_head(NovaHead& head, const std::string& path) {
