@@ -65,7 +65,9 @@ kinematic:
     #   two above: car +2.0 / +1.3 / +0.3, ped −1.2 / +8.3 / +8.7; cyclist +4.9 / +8.2 (from 0) / +13.9).
     # - cyclist emit_lost false: predicted boxes after a miss were mostly false positives
     #   (cyc −1.2 / +35 / +0.6 on top of the above; fold B holds only 101 cyclist boxes).
-    # Faithful → this: Car 87.72 → 89.64, Pedestrian 57.16 → 69.20, Cyclist 53.00 → 67.45.
+    # Faithful → this (all 10 shared sequences, per-frame scores): Car 87.72 → 89.64, Pedestrian
+    # 57.16 → 69.20, Cyclist 53.00 → 67.45; with this preset's track-mean output scores
+    # (tracker.output_score) this is Car 90.07, Pedestrian 71.95, Cyclist 67.45.
     classes:
       car: {min_hits: 2, max_age: 1, assignment: hungarian, score: detection, hit_bonus: 0.5, hit_cap: 6}
       pedestrian: {min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5, hit_cap: 6}
