@@ -35,7 +35,7 @@ int run_eval_nuscenes(int argc, char** argv) {
       .option("dataset", "NAME", "dataset (accepted for symmetry with other protocols; must be nuscenes)", "nuscenes")
       .option("gt", "DATAROOT", "nuScenes data root holding the version folder", std::nullopt, true)
       .option("version", "NAME", "database version folder", "v1.0-mini")
-      .option("eval-set", "SPLIT", "split: mini_val, mini_train, mini, train, val, test (built in), all (every scene of the database) or any name with --scenes", "mini_val")
+      .option("eval-set", "SPLIT", "split: mini_val, mini_train, mini, train, val, test, train_detect, train_track (built in), all (every scene of the database) or any name with --scenes", "mini_val")
       .option("scenes", "LIST", "scene names of the split, comma-separated or @FILE (needed for splits that are not built in)")
       .option("results", "FILE", "tracking submission JSON", std::nullopt, true)
       .option("config", "FILE", "dataset preset with the Base/Novel split", "configs/nuscenes.yaml")

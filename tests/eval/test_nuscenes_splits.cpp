@@ -1,10 +1,12 @@
 // The embedded nuScenes scene lists against the devkit's facts (utils/splits.py): train / val /
 // test hold 700 / 150 / 150 distinct scenes, 1000 together, each in scene-number order, with
-// the devkit's first and last names; mini_val lies in val; the mini scenes span train and val;
-// splits that are not built in are one-line errors that name --scenes.
+// the devkit's first and last names; train_detect and train_track halve train; mini_val lies in
+// val; the mini scenes span train and val; splits that are not built in are one-line errors that
+// name --scenes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -65,8 +67,27 @@ TEST(NuScenesSplits, MiniScenesComeFromTrainAndVal) {
   EXPECT_EQ(nuscenes_split_scenes("mini").size(), 10u);
 }
 
+TEST(NuScenesSplits, TrainDetectAndTrainTrackHalveTrain) {
+  // The devkit: train = sorted(set(train_detect + train_track)), 350 + 350 scenes.
+  const auto train = nuscenes_split_scenes("train"), detect = nuscenes_split_scenes("train_detect"),
+             track = nuscenes_split_scenes("train_track");
+  EXPECT_EQ(detect.size(), 350u);
+  EXPECT_EQ(track.size(), 350u);
+  EXPECT_TRUE(std::is_sorted(detect.begin(), detect.end()));
+  EXPECT_TRUE(std::is_sorted(track.begin(), track.end()));
+  std::vector<std::string> both;
+  std::set_union(detect.begin(), detect.end(), track.begin(), track.end(), std::back_inserter(both));
+  EXPECT_EQ(both, train);  // disjoint (the sizes add up) and together train
+  EXPECT_EQ(detect.front(), "scene-0001");
+  EXPECT_EQ(detect.back(), "scene-1105");
+  EXPECT_EQ(track.front(), "scene-0004");
+  EXPECT_EQ(track.back(), "scene-1110");
+  EXPECT_EQ(as_set(detect).count("scene-0382"), 1u);  // the devkit's lone detect scene among 0376–0419
+  EXPECT_EQ(as_set(track).count("scene-0328"), 1u);
+}
+
 TEST(NuScenesSplits, OtherSplitsNeedSceneNames) {
-  EXPECT_NE(error_of("train_track").find("pass the scene names with --scenes"), std::string::npos);
+  EXPECT_NE(error_of("train_trak").find("others need --scenes"), std::string::npos);
   EXPECT_NE(error_of("vall").find("unknown nuScenes split 'vall'"), std::string::npos);
   EXPECT_EQ(error_of("val"), "");
   EXPECT_NO_THROW(check_nuscenes_split_version("val", "v1.0-trainval"));

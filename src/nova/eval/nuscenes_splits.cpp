@@ -1,5 +1,6 @@
 #include "nova/eval/nuscenes_splits.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -37,6 +38,17 @@ const SceneRange kTest[] = {
     {481, 498}, {547, 551}, {601, 604}, {606, 624}, {827, 831}, {833, 842}, {844, 846}, {932, 933},
     {935, 943}, {1026, 1043}};
 
+// train_detect (350 scenes, the same file); train_track is the rest of train (350 more):
+// the devkit builds train as the sorted union of the two.
+const SceneRange kTrainDetect[] = {
+    {1, 2}, {41, 76}, {161, 168}, {170, 176}, {190, 196}, {199, 200}, {202, 204}, {206, 214},
+    {254, 264}, {283, 306}, {315, 318}, {321, 321}, {323, 324}, {347, 375}, {382, 382}, {420, 439},
+    {457, 459}, {461, 465}, {467, 469}, {471, 472}, {474, 480}, {566, 566}, {568, 568}, {570, 578},
+    {580, 580}, {582, 583}, {665, 679}, {681, 681}, {683, 689}, {739, 741}, {744, 744}, {746, 747},
+    {749, 752}, {757, 765}, {767, 769}, {868, 873}, {875, 878}, {880, 880}, {882, 903}, {945, 945},
+    {947, 947}, {949, 949}, {952, 953}, {955, 961}, {975, 984}, {988, 991}, {1011, 1025},
+    {1074, 1102}, {1104, 1105}};
+
 template <std::size_t N>
 std::vector<std::string> expand(const SceneRange (&ranges)[N]) {
   std::vector<std::string> out;
@@ -63,10 +75,17 @@ std::vector<std::string> nuscenes_split_scenes(const std::string& split) {
   if (split == "train") return expand(kTrain);
   if (split == "val") return expand(kVal);
   if (split == "test") return expand(kTest);
-  if (split == "train_detect" || split == "train_track")
-    throw Error("nuScenes split '" + split + "': its scene list is not embedded in nova; pass the scene names with --scenes");
+  if (split == "train_detect") return expand(kTrainDetect);
+  if (split == "train_track") {
+    const std::vector<std::string> detect = expand(kTrainDetect);
+    std::vector<std::string> out;
+    for (auto& name : expand(kTrain))  // both lists are sorted
+      if (!std::binary_search(detect.begin(), detect.end(), name)) out.push_back(std::move(name));
+    return out;
+  }
   throw Error("unknown nuScenes split '" + split +
-              "' (built in: mini_train, mini_val, mini, train, val, test; others need --scenes)");
+              "' (built in: mini_train, mini_val, mini, train, val, test, train_detect, train_track; others need "
+              "--scenes)");
 }
 
 void check_nuscenes_split_version(const std::string& split, const std::string& version) {

@@ -1,8 +1,8 @@
 #pragma once
 // nuScenes split names → scene names (the devkit's utils/splits.py). nova embeds mini_train,
-// mini_val, mini and the v1.0 train / val / test lists (700 / 150 / 150 scenes); any other split
-// (train_detect, train_track, a custom one) takes its scene names from `nova eval --scenes`,
-// which nova then checks against the database.
+// mini_val, mini, the v1.0 train / val / test lists (700 / 150 / 150 scenes) and train's halves
+// train_detect / train_track (350 + 350); any other split takes its scene names from
+// `nova eval --scenes`, which nova then checks against the database.
 #include <string>
 #include <vector>
 
