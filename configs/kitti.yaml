@@ -93,7 +93,9 @@ lm:
   # (faithful: the LM alone, the release's tracker), configs/kitti_lm_motion_gated.yaml (the LM
   # alone inside constant-velocity distance gates). veto_margin < 1 would veto only where the
   # kinematic margin is small (boxes that barely overlap); 1 = everywhere, as chosen.
-  kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1}
+  # suppress_vetoed: true would keep a vetoed detection from starting a track (no IDS from
+  # vetoes; not chosen: at veto 0.1 it falls off the car cliff on the train sequences).
+  kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}
 
 # Training (DESIGN.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
 # are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from

@@ -1,8 +1,8 @@
 // PriorFusedScorer (a refiner on top of the kinematic prior): with weight = veto = 0 the tracker
 // is the prior's tracker bit for bit; the refiner is asked only about cells the prior accepts;
 // hand-computed fused values; the floor keeps accepted cells accepted (float rounding included);
-// the veto rejects; veto_margin spares the cells the prior is sure of; a strong "No" re-ranks the
-// prior's two candidates; bad settings are errors.
+// the veto rejects (and with suppress_vetoed starts no track); veto_margin spares the cells the
+// prior is sure of; a strong "No" re-ranks the prior's two candidates; bad settings are errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -203,6 +203,15 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
   int born = 0;
   for (const auto& o : out.back()) born += o.track_id > 1;
   EXPECT_EQ(born, 2);
+  // suppress_vetoed: the same vetoes, but neither vetoed box starts a track; track 1 is lost
+  // (reported as its prediction) and the object keeps its id.
+  PriorFusion suppress{0.0, 0.05};
+  suppress.suppress_vetoed = true;
+  auto quiet = fused([](int id, double x) { return id == 1 && x > 11.5 ? 0.01 : 1.0; }, suppress);
+  const auto held = run(*quiet, frames());
+  EXPECT_EQ(quiet->stats().vetoed, 2);
+  ASSERT_EQ(held.back().size(), 1u);
+  EXPECT_EQ(held.back()[0].track_id, 1);
 }
 
 TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {

@@ -39,10 +39,14 @@ double PriorFusedScorer::margin(double p_prior, double thr) const {
 }
 
 // Only the prior predicts: Track::predicted is its motion model's box.
-void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) { prior_->predict(tracks, frame); }
+void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) {
+  vetoed_col_.clear();  // every frame starts with no vetoed detection (score() may not run)
+  prior_->predict(tracks, frame);
+}
 
 void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   prior_->score(req, scores);
+  vetoed_col_.assign(req.detections.size(), 0);
   const int rows = static_cast<int>(req.tracks.size()), cols = static_cast<int>(req.detections.size());
   refine_mask_.rows = rows;
   refine_mask_.cols = cols;
@@ -81,6 +85,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
         log_ += row;
       }
       if (veto) {
+        vetoed_col_[c] = 1;
         scores.clear(r, c);
         ++stats_.vetoed;
         continue;

@@ -8,7 +8,8 @@
 // threshold t for the track's class; with weight 0, only those with margin m <= veto_margin,
 // m defined below), and changes them:
 //   p_refiner <  veto and m <= veto_margin
-//                      → the cell becomes infeasible (a clear "No" overrules weak geometry);
+//                      → the cell becomes infeasible (a clear "No" overrules weak geometry),
+//                        and with suppress_vetoed the detection may not start a track either;
 //   otherwise          → the prior's margin above its threshold t, m = (p_prior − t) / (1 − t),
 //                        becomes max(0, m − weight · (1 − p_refiner)), and p = t + m · (1 − t).
 // Margins keep the weight independent of the prior's metric (GIoU maps to p in [0, 1], a 2 m
@@ -33,6 +34,10 @@ struct PriorFusion {
   // often wrong than right (docs/lm_tracking.md), and with weight 0 those cells are not even
   // asked about, which saves the LM's time.
   double veto_margin = 1;
+  // A detection vetoed by some track this frame and left unmatched starts no track. Without it
+  // a vetoed true continuation restarts its object under a new id (an IDS); with it the object
+  // waits a frame for its track (docs/lm_tracking.md).
+  bool suppress_vetoed = false;
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);
@@ -63,6 +68,10 @@ class PriorFusedScorer : public PairScorer {
 
   // "lm scored 1234 pairs the kinematic scorer accepted and vetoed 10 (0.8 %)".
   std::string run_summary() const override;
+  // With suppress_vetoed: false for a detection vetoed in the frame just scored.
+  bool may_start_track(std::size_t c) const override {
+    return !fusion_.suppress_vetoed || c >= vetoed_col_.size() || !vetoed_col_[c];
+  }
 
   const PriorFusionStats& stats() const { return stats_; }
 
@@ -81,6 +90,7 @@ class PriorFusedScorer : public PairScorer {
   std::unique_ptr<PairScorer> prior_, refiner_;
   PriorFusion fusion_;
   PriorFusionStats stats_;
+  std::vector<char> vetoed_col_;  // per detection column of the current frame: vetoed by some track
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class

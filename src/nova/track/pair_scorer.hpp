@@ -94,6 +94,9 @@ class PairScorer {
   virtual std::optional<double> yes_threshold(const std::string& track_label) const { return std::nullopt; }
   // One line on what the scorer did over the run so far (printed by `nova track`); "" = nothing.
   virtual std::string run_summary() const { return ""; }
+  // Whether the detection in column `c` of this frame (the columns of score()) may start a track
+  // when it is left unmatched; asked after association. A refiner that vetoed it can say no.
+  virtual bool may_start_track(std::size_t c) const { return true; }
 };
 
 }  // namespace nova

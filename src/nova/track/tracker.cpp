@@ -228,6 +228,7 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     if (det_matched[c]) continue;
     const Detection& d = dets_[c];
     if (!(d.score >= config_.for_class(d.label).birth_threshold) || !is_valid_box(d.box)) continue;
+    if (!scorer_.may_start_track(c)) continue;
     new_track(d);
   }
 

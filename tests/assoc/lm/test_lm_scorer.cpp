@@ -115,7 +115,8 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->weight, 0.0);
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto, 0.08);
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto_margin, 1.0);  // the veto applies at every margin
-  EXPECT_NE(format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1}"),
+  EXPECT_FALSE(kitti.kinematic_prior->suppress_vetoed);
+  EXPECT_NE(format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}"),
             std::string::npos);
   // The faithful and motion-gated presets run the LM alone.
   for (const char* name : {"/configs/kitti_nova_release.yaml", "/configs/kitti_lm_motion_gated.yaml"})
@@ -130,6 +131,8 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   };
   EXPECT_EQ(error_of("{weight: 0.5, veto: 0.1}"), "");
   EXPECT_EQ(error_of("{veto: 0.4, veto_margin: 0.17}"), "");
+  EXPECT_EQ(error_of("{veto: 0.08, suppress_vetoed: true}"), "");
+  EXPECT_NE(error_of("{suppress_vetoed: maybe}").find("lm.kinematic_prior.suppress_vetoed"), std::string::npos);
   EXPECT_NE(error_of("{veto_margin: 2}").find("lm.kinematic_prior.veto_margin: must be in [0, 1]"), std::string::npos);
   EXPECT_NE(error_of("{weight: -1}").find("lm.kinematic_prior.weight: must be >= 0"), std::string::npos);
   EXPECT_NE(error_of("{veto: 1.5}").find("lm.kinematic_prior.veto: must be in [0, 1]"), std::string::npos);

@@ -59,12 +59,13 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   c.scorer.prompt.geometry = parse_geometry(geometry, path + ": lm.geometry");
   if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
     const std::string where = "lm.kinematic_prior";
-    if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin}");
-    check_known_keys(kp, path, where, {"weight", "veto", "veto_margin"});
+    if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin, suppress_vetoed}");
+    check_known_keys(kp, path, where, {"weight", "veto", "veto_margin", "suppress_vetoed"});
     PriorFusion f;
     read_optional(kp, "weight", f.weight, path, where);
     read_optional(kp, "veto", f.veto, path, where);
     read_optional(kp, "veto_margin", f.veto_margin, path, where);
+    read_optional(kp, "suppress_vetoed", f.suppress_vetoed, path, where);
     if (const std::string e = prior_fusion_error(f); !e.empty()) throw Error(path + ": " + where + "." + e);
     c.kinematic_prior = f;
   }
@@ -108,7 +109,8 @@ std::string format_lm_config(const LmConfig& c) {
   if (c.kinematic_prior)
     s += "  kinematic_prior: {weight: " + format_number(c.kinematic_prior->weight) +
          ", veto: " + format_number(c.kinematic_prior->veto) +
-         ", veto_margin: " + format_number(c.kinematic_prior->veto_margin) + "}\n";
+         ", veto_margin: " + format_number(c.kinematic_prior->veto_margin) +
+         ", suppress_vetoed: " + (c.kinematic_prior->suppress_vetoed ? "true" : "false") + "}\n";
   else
     s += "  kinematic_prior: none\n";
   return s;

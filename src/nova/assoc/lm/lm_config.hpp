@@ -17,7 +17,8 @@
 //       weight: 0                  #   cells it accepts: p_yes < veto makes a cell infeasible, and
 //       veto: 0.08                 #   weight > 0 shrinks the kinematic margin above its threshold by
 //       veto_margin: 1             #   weight · (1 − p_yes); the veto applies only where that margin
-//                                  #   is <= veto_margin (assoc/prior_fused_scorer.hpp). The tracker
+//       suppress_vetoed: false     #   is <= veto_margin; suppress_vetoed: a vetoed detection left
+//                                  #   unmatched starts no track (assoc/prior_fused_scorer.hpp). The tracker
 //                                  #   settings are then the kinematic scorer's (tracker: +
 //                                  #   kinematic.tracker:), with lm.tracker: on top.
 //     tracker: {...}               # overrides of the tracker section for this scorer
