@@ -16,6 +16,8 @@ source "$src/tests/cli/lib/kitti_subset.sh"
 kitti_subset "$shared" "$tmp/data"
 printf "0011 empty 000000 000373\n0017 empty 000000 000145\n" > "$tmp/data/seqmap.txt"
 cd "$src"  # the preset names the bundled model relative to the repository
+# samota EVAL-OUTPUT CLASS: the class's sAMOTA column of a `nova eval` table.
+samota() { awk -v c="$2" '$1 == c { print $2; exit }' "$1"; }
 # track_and_check PRESET EXPECTED-LINE "Class floor" ...
 track_and_check() {
   local preset="$1" expect="$2"; shift 2
@@ -26,7 +28,7 @@ track_and_check() {
     || fail "$preset: eval: $(tail -3 "$tmp/eval.txt")"
   for pair in "$@"; do
     set -- $pair
-    v=$(awk -v c="$1" '$1 == c { print $2; exit }' "$tmp/eval.txt")
+    v=$(samota "$tmp/eval.txt" "$1")
     [ -n "$v" ] || fail "$preset: no $1 row: $(cat "$tmp/eval.txt")"
     awk -v v="$v" -v f="$2" 'BEGIN { exit !(v >= f) }' || fail "$preset: $1 sAMOTA $v below $2"
   done
@@ -44,8 +46,8 @@ cp "$tmp/eval.txt" "$tmp/eval_lm.txt"
 "$nova" eval --protocol kitti --config configs/kitti.yaml --gt "$tmp/data" --results "$tmp/kin" > "$tmp/eval_kin.txt" 2>&1 \
   || fail "kinematic eval: $(tail -3 "$tmp/eval_kin.txt")"
 for c in Car Pedestrian Cyclist; do
-  l=$(awk -v c="$c" '$1 == c { print $2; exit }' "$tmp/eval_lm.txt")
-  k=$(awk -v c="$c" '$1 == c { print $2; exit }' "$tmp/eval_kin.txt")
+  l=$(samota "$tmp/eval_lm.txt" "$c")
+  k=$(samota "$tmp/eval_kin.txt" "$c")
   [ -n "$l" ] && [ -n "$k" ] && awk -v l="$l" -v k="$k" 'BEGIN { exit !(l >= k) }' || fail "$c: lm $l below kinematic $k"
 done
 # The LM did take part: it was asked about the kinematic scorer's pairs and vetoed some (27 of 5374 at commit).

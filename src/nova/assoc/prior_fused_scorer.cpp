@@ -7,6 +7,15 @@
 #include "nova/core/error.hpp"
 
 namespace nova {
+namespace {
+
+// The prior's margin above its threshold, as a fraction of the room up to 1 (1 when there is no room).
+double margin(double p_prior, double thr) {
+  const double room = 1.0 - thr;
+  return room > 0 ? (p_prior - thr) / room : 1.0;
+}
+
+}  // namespace
 
 std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.weight >= 0) || !std::isfinite(f.weight)) return "weight: must be >= 0";
@@ -30,12 +39,6 @@ void PriorFusedScorer::begin_sequence(const std::string& name) {
   sequence_ = name;
   prior_->begin_sequence(name);
   refiner_->begin_sequence(name);
-}
-
-// The prior's margin above its threshold, as a fraction of the room up to 1 (1 when there is no room).
-double PriorFusedScorer::margin(double p_prior, double thr) const {
-  const double room = 1.0 - thr;
-  return room > 0 ? (p_prior - thr) / room : 1.0;
 }
 
 // Only the prior predicts: Track::predicted is its motion model's box.

@@ -94,7 +94,6 @@ class PriorFusedScorer : public PairScorer {
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
-  double margin(double p_prior, double threshold) const;
   bool log_on_ = false;
   std::string sequence_;   // for the pair log
   std::string log_;
