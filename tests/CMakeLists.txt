@@ -5,6 +5,7 @@ nova_module_tests(track)
 nova_module_tests(assoc DEPS nova_eval)  # KITTI track + evaluate data test
 nova_module_tests(eval DEPS nova_assoc)
 nova_module_tests(viz)
+nova_module_tests(experiment)
 if(NOVA_WITH_TORCH)
   nova_module_tests(model LABELS torch)
   nova_module_tests(assoc_lm DIR assoc/lm LABELS torch)

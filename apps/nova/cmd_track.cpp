@@ -25,6 +25,7 @@ int run_track(int argc, char** argv) {
       .option("model", "DIR", "model directory (language-model scorer)")
       .option("adapter", "DIR", "LoRA adapter directory (language-model scorer)")
       .option("scorer-opt", "K=V,...", "extra scorer options")
+      .option("sequences", "A,B,...", "track only these sequences (scenes) of the dataset")
       .option("pair-log", "CSV", "write every pair the LM was asked about on the kinematic prior (with both p's)")
       .flag("quiet", "no per-sequence progress");
   if (!args.parse(argc, argv)) return 0;
@@ -47,9 +48,12 @@ int run_track(int argc, char** argv) {
   // Read (and validate) all input before printing anything, so bad input gets one line of error.
   nova::DatasetReadOptions ro;
   ro.detector = args.get("detector");
-  ro.load_labels = false;  // tracking needs detections only
+  ro.load_labels = setup.gt_tie.has_value();  // tracking needs detections only, the oracle GT too
+  ro.require_labels = ro.load_labels;
   const auto t_read = std::chrono::steady_clock::now();
-  const std::vector<nova::Sequence> sequences = format->read(args.get("data"), preset, ro);
+  std::vector<nova::Sequence> sequences = format->read(args.get("data"), preset, ro);
+  if (args.has("sequences")) sequences = nova::select_sequences(std::move(sequences), nova::split_name_list(args.get("sequences"), "--sequences"), "--sequences");
+  if (setup.gt_tie) nova::tie_sequences_to_gt(sequences, *setup.gt_tie);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
 
   std::fprintf(stderr, "# nova track: preset %s, dataset %s, scorer %s\n# effective config:\n%s%s",
@@ -85,6 +89,8 @@ int run_track(int argc, char** argv) {
                  rs.scorer_failures, rs.first_scorer_error.c_str());
   if (const std::string summary = setup.scorer->run_summary(); !summary.empty())
     std::fprintf(stderr, "# %s\n", summary.c_str());
+  if (const std::string changed = nova::changed_associations_line(args.get("scorer"), rs); !changed.empty())
+    std::fprintf(stderr, "# %s\n", changed.c_str());
   format->write_results(args.get("out"), args.get("data"), results);
   if (args.has("pair-log"))
     nova::write_file_atomic(args.get("pair-log"), nova::PriorFusedScorer::pair_log_header() + fused->pair_log());

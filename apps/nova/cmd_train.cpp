@@ -2,6 +2,7 @@
 // Without --init it builds the small model from scratch (train.scratch shape, all weights train);
 // with --init HF_DIR it fine-tunes that model with LoRA (base frozen) — or fully with --method full.
 // Data parallel: launch N copies with RANK / WORLD_SIZE / MASTER_ADDR / MASTER_PORT set.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -29,6 +30,8 @@ int run_train(int argc, char** argv) {
       .option("checkpoint-every", "N", "also checkpoint every N optimiser steps", "0")
       .option("max-steps", "N", "stop after N optimiser steps of the run (checkpointed; --resume continues)", "0")
       .option("detector", "NAME", "detector whose detections are read (default: train.detector)")
+      .option("sequences", "A,B,...", "train on these sequences (default: train.train_sequences)")
+      .option("val-sequences", "A,B,...|none", "validate on these sequences (default: train.val_sequences)")
       .flag("resume", "continue the checkpoint in --out")
       .flag("bf16", "bf16 autocast (f32 master weights)")
       .flag("no-progress", "no progress bar");
@@ -64,6 +67,14 @@ int run_train(int argc, char** argv) {
     config.lora_optim.epochs = config.scratch_optim.epochs = e;
   }
   if (args.has("detector")) config.detector = args.get("detector");
+  if (args.has("sequences")) config.train_sequences = nova::split_name_list(args.get("sequences"), "--sequences");
+  if (args.has("val-sequences"))
+    config.val_sequences = args.get("val-sequences") == "none"
+                               ? std::vector<std::string>{}
+                               : nova::split_name_list(args.get("val-sequences"), "--val-sequences");
+  for (const auto& v : config.val_sequences)
+    if (std::find(config.train_sequences.begin(), config.train_sequences.end(), v) != config.train_sequences.end())
+      throw nova::Error("nova train: sequence '" + v + "' is both a train and a val sequence");
 
   // Data: the preset's train / val sequence lists select from the folder.
   auto format = nova::make_dataset_format(preset.dataset);

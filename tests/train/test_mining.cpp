@@ -8,7 +8,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/data/kitti_dataset.hpp"
-#include "nova/train/gt_matching.hpp"
+#include "nova/track/gt_matching.hpp"
 #include "nova/train/lr_schedule.hpp"
 #include "nova/train/pair_metrics.hpp"
 #include "nova/train/sample_miner.hpp"

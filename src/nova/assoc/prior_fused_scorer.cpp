@@ -49,6 +49,7 @@ void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) {
 
 void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   prior_->score(req, scores);
+  scores.keep_reference();  // the prior's own decision, for the tracker's "changed" count
   vetoed_col_.assign(req.detections.size(), 0);
   const int rows = static_cast<int>(req.tracks.size()), cols = static_cast<int>(req.detections.size());
   refine_mask_.rows = rows;

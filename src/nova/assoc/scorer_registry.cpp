@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "nova/assoc/kinematic_scorer.hpp"
+#include "nova/assoc/oracle_scorer.hpp"
 #include "nova/core/error.hpp"
 
 namespace nova {
@@ -21,6 +22,7 @@ bool ScorerContext::has_option(const std::string& name) const {
 std::map<std::string, ScorerFactory>& scorer_registry() {
   static std::map<std::string, ScorerFactory> r = {
       {"kinematic", make_kinematic_scorer},
+      {"oracle", make_oracle_scorer},
   };
   return r;
 }
@@ -50,6 +52,19 @@ void check_class_names(const DatasetPreset& preset, const YAML::Node& classes, c
   }
 }
 
+// class_groups name classes of the preset (a typo would silently form no group).
+void check_group_names(const DatasetPreset& preset, const YAML::Node& section, const std::string& where) {
+  if (!section || !section.IsMap()) return;
+  const YAML::Node groups = section["class_groups"];
+  if (!groups || !groups.IsSequence()) return;
+  for (const YAML::Node& g : groups) {
+    if (!g.IsSequence()) continue;  // the tracker config parser reports the shape
+    for (const YAML::Node& l : g)
+      if (l.IsScalar() && !preset.split.is_known(l.Scalar()))
+        throw Error(preset.path + ": " + where + ".class_groups: unknown class '" + l.Scalar() + "' (not in classes:)");
+  }
+}
+
 }  // namespace
 
 void parse_scorer_options(const std::string& text, const std::string& where, std::map<std::string, std::string>& out) {
@@ -68,6 +83,7 @@ void apply_scorer_tracker_section(const DatasetPreset& preset, const std::string
   const YAML::Node s = preset.section(scorer_section);
   if (s && s.IsMap() && s["tracker"]) {
     if (s["tracker"].IsMap()) check_class_names(preset, s["tracker"]["classes"], scorer_section + ".tracker.classes");
+    check_group_names(preset, s["tracker"], scorer_section + ".tracker");
     apply_tracker_config(s["tracker"], preset.path, scorer_section + ".tracker", config);
   }
 }
@@ -75,6 +91,7 @@ void apply_scorer_tracker_section(const DatasetPreset& preset, const std::string
 TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std::string& scorer_section) {
   const YAML::Node base = preset.section("tracker");
   if (base && base.IsMap()) check_class_names(preset, base["classes"], "tracker.classes");
+  check_group_names(preset, base, "tracker");
   TrackerConfig c = parse_tracker_config(base, preset.path, "tracker");
   apply_scorer_tracker_section(preset, scorer_section, c);
   return c;
@@ -89,6 +106,37 @@ ScorerSetup make_kinematic_scorer(const ScorerContext& ctx) {
   s.description = format_kinematic_config(kc);
   s.scorer = std::make_unique<KinematicScorer>(std::move(kc));
   return s;
+}
+
+ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
+  ScorerSetup s = make_kinematic_scorer(ctx);
+  GtTie tie;
+  if (ctx.preset.dataset == "nuscenes") tie.metric = MatchMetric::CentreDistance;
+  const YAML::Node sec = ctx.preset.section("oracle");
+  if (sec && !sec.IsNull()) {
+    check_known_keys(sec, ctx.preset.path, "oracle", {"match", "iou", "distance"});
+    std::string match;
+    read_optional(sec, "match", match, ctx.preset.path, "oracle");
+    if (match == "iou_3d") tie.metric = MatchMetric::Iou3d;
+    else if (match == "centre_distance") tie.metric = MatchMetric::CentreDistance;
+    else if (!match.empty())
+      throw Error(ctx.preset.path + ": oracle.match: expected iou_3d or centre_distance, got '" + match + "'");
+    read_optional(sec, "iou", tie.min_iou, ctx.preset.path, "oracle");
+    read_optional(sec, "distance", tie.max_distance, ctx.preset.path, "oracle");
+    if (!(tie.min_iou > 0 && tie.min_iou <= 1)) throw Error(ctx.preset.path + ": oracle.iou: must lie in (0, 1]");
+    if (!(tie.max_distance > 0 && tie.max_distance < 1e6)) throw Error(ctx.preset.path + ": oracle.distance: must be > 0");
+  }
+  std::ostringstream d;
+  d << "oracle:\n  match: " << (tie.metric == MatchMetric::Iou3d ? "iou_3d" : "centre_distance")
+    << "\n  iou: " << tie.min_iou << "\n  distance: " << tie.max_distance << "\n";
+  s.description += d.str();
+  s.scorer = std::make_unique<OracleScorer>(std::move(s.scorer));
+  s.gt_tie = tie;
+  return s;
+}
+
+void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie) {
+  for (Sequence& seq : sequences) tie_sequence_to_gt(seq, tie.metric, tie.min_iou, tie.max_distance);
 }
 
 }  // namespace nova

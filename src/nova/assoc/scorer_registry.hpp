@@ -23,9 +23,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "nova/data/preset.hpp"
+#include "nova/track/gt_matching.hpp"
 #include "nova/track/pair_scorer.hpp"
 #include "nova/track/tracker_config.hpp"
 
@@ -39,8 +42,16 @@ struct ScorerContext {
   bool has_option(const std::string& name) const;
 };
 
+// How detections must be tied to ground-truth identity before tracking (the oracle's input).
+struct GtTie {
+  MatchMetric metric = MatchMetric::Iou3d;
+  double min_iou = 0.25;      // [IoU] for Iou3d
+  double max_distance = 2.0;  // [m] for CentreDistance
+};
+
 struct ScorerSetup {
   std::unique_ptr<PairScorer> scorer;
+  std::optional<GtTie> gt_tie;  // set: the caller loads labels and ties every sequence first
   TrackerConfig tracker;     // effective tracker settings for this scorer
   std::string description;   // effective scorer settings, YAML-like, printed at the start of a run
 };
@@ -69,6 +80,14 @@ struct ScorerRegistrar {
 
 // The built-in kinematic scorer's factory (also used by benchmarks and tests).
 ScorerSetup make_kinematic_scorer(const ScorerContext& context);
+// The built-in oracle (assoc/oracle_scorer.hpp): the kinematic scorer's motion, lifecycle and
+// gates, association by GT identity. The tie comes from the preset's optional section
+//   oracle: {match: iou_3d | centre_distance, iou: 0.25, distance: 2.0}
+// (default: centre_distance 2 m for nuScenes presets, else iou_3d 0.25, as the training labels).
+ScorerSetup make_oracle_scorer(const ScorerContext& context);
+// Ties every sequence's detections to its ground truth (throws nova::Error naming a sequence
+// without ground truth).
+void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie);
 
 }  // namespace nova
 

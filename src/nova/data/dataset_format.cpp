@@ -1,5 +1,7 @@
 #include "nova/data/dataset_format.hpp"
 
+#include <algorithm>
+
 #include "nova/core/error.hpp"
 #include "nova/data/kitti_format.hpp"
 #include "nova/data/json_sequence.hpp"
@@ -29,6 +31,31 @@ std::unique_ptr<DatasetFormat> make_dataset_format(const std::string& name) {
     throw Error("unknown dataset format '" + name + "' (known: " + known + ")");
   }
   return it->second();
+}
+
+std::vector<std::string> split_name_list(const std::string& text, const std::string& where) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    if (item.empty()) throw Error(where + ": empty name in '" + text.substr(0, 200) + "'");
+    if (std::find(out.begin(), out.end(), item) != out.end()) throw Error(where + ": '" + item + "' is listed twice");
+    out.push_back(item);
+    start = end + 1;
+  }
+  return out;
+}
+
+std::vector<Sequence> select_sequences(std::vector<Sequence> all, const std::vector<std::string>& names,
+                                       const std::string& where) {
+  for (const std::string& n : names)
+    if (std::none_of(all.begin(), all.end(), [&](const Sequence& s) { return s.name == n; }))
+      throw Error(where + ": sequence '" + n + "' is not in the dataset");
+  std::vector<Sequence> out;
+  for (Sequence& s : all)
+    if (std::find(names.begin(), names.end(), s.name) != names.end()) out.push_back(std::move(s));
+  return out;
 }
 
 }  // namespace nova

@@ -37,4 +37,11 @@ const std::map<std::string, DatasetFormatFactory>& dataset_formats();
 // Throws nova::Error listing the known formats when `name` is not one.
 std::unique_ptr<DatasetFormat> make_dataset_format(const std::string& name);
 
+// "a,b,c" → {a, b, c}; an empty item or a repeated name is a nova::Error prefixed by `where`.
+std::vector<std::string> split_name_list(const std::string& text, const std::string& where);
+// The sequences named in `names`, kept in the dataset's order; a name the dataset does not hold is a
+// nova::Error prefixed by `where`.
+std::vector<Sequence> select_sequences(std::vector<Sequence> all, const std::vector<std::string>& names,
+                                       const std::string& where);
+
 }  // namespace nova

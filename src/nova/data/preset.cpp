@@ -58,7 +58,7 @@ DatasetPreset load_preset(const std::string& path) {
   if (!p.root || !p.root.IsMap()) throw Error(path + ": preset must be a YAML mapping");
   check_known_keys(p.root, path, "",
                    {"dataset", "classes", "aliases", "base", "novel", "tracker", "kinematic", "lm", "eval", "sim",
-                    "train", "detector"});
+                    "train", "detector", "oracle"});
   read_optional(p.root, "dataset", p.dataset, path, "");
   if (p.dataset.empty()) throw Error(path + ": dataset: missing");
   std::vector<std::string> classes, base, novel;

@@ -15,7 +15,7 @@ void compute_gate_mask(std::span<const Track* const> tracks, std::span<const Det
     if (!is_valid_box(t.predicted)) continue;
     for (std::size_t c = 0; c < detections.size(); ++c) {
       const Detection& d = detections[c];
-      if (config.class_gate && d.label != t.label) continue;
+      if (!config.may_match(t.label, d.label)) continue;
       if (!is_valid_box(d.box)) continue;
       if (gate && centre_distance_3d(t.predicted, d.box) > *gate) continue;
       mask.allowed[r * detections.size() + c] = 1;

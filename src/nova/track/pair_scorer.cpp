@@ -13,6 +13,7 @@ void PairScores::reset(int r, int c) {
   cols = c;
   p.assign(static_cast<std::size_t>(r) * c, 0.0f);
   evaluated.assign(static_cast<std::size_t>(r) * c, 0);
+  has_reference = false;
 }
 
 }  // namespace nova

@@ -61,7 +61,17 @@ struct PairScores {
   int rows = 0, cols = 0;
   std::vector<float> p;                 // p_yes per cell
   std::vector<std::uint8_t> evaluated;  // 1 = p is meaningful
+  // A composite scorer (a refiner on a prior) may keep the prior's own scores here before it
+  // changes any cell, so the tracker can count the associations the refiner changed.
+  bool has_reference = false;
+  std::vector<float> reference_p;
+  std::vector<std::uint8_t> reference_evaluated;
   void reset(int r, int c);
+  void keep_reference() {
+    reference_p = p;
+    reference_evaluated = evaluated;
+    has_reference = true;
+  }
   void set(int r, int c, float value) {
     const std::size_t i = static_cast<std::size_t>(r) * cols + c;
     p[i] = value;

@@ -3,6 +3,7 @@
 // observations, the counters of the lifecycle, and the box the scorer predicted for this frame.
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nova/data/detection.hpp"
@@ -20,7 +21,10 @@ const char* to_string(TrackState s);
 
 struct Track {
   int id = 0;                      // unique within a sequence, starts at 1
-  std::string label;               // canonical class of the last matched detection
+  std::string label;               // the track's class (TrackerConfig::track_class: the last
+                                   // matched detection's label, or the vote over its matches)
+  // Matched detections per label (birth included), for TrackClassRule::Vote; few labels per track.
+  std::vector<std::pair<std::string, int>> label_votes;
   TrackState state = TrackState::Tentative;
   // The last L matched detections, oldest first (frame index, label and score included).
   // This is exactly what the language-model prompt serialises (DESIGN.md §1.2).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 #include "nova/core/iou.hpp"
@@ -19,12 +20,43 @@ double reported_score(const ClassTrackerConfig& c, const Track& t) {
   return base + c.hit_bonus * std::min(t.hits, c.hit_cap);
 }
 
+static void vote_for_label(Track& t, const std::string& label, TrackClassRule rule) {
+  auto it = std::find_if(t.label_votes.begin(), t.label_votes.end(), [&](const auto& v) { return v.first == label; });
+  if (it == t.label_votes.end()) t.label_votes.emplace_back(label, 1);
+  else ++it->second;
+  if (rule == TrackClassRule::LastDetection || t.label.empty()) {
+    t.label = label;
+    return;
+  }
+  int best = 0;
+  for (const auto& [l, n] : t.label_votes)
+    if (l == t.label) best = n;
+  for (const auto& [l, n] : t.label_votes)
+    if (n > best) {  // strictly more: a tie keeps the current class
+      best = n;
+      t.label = l;
+    }
+}
+
+std::string changed_associations_line(const std::string& scorer_name, const RunStats& s) {
+  if (s.compared_frames == 0) return "";
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.2f", s.compared_matches > 0 ? 100.0 * s.changed_matches / s.compared_matches : 0.0);
+  return scorer_name + " changed " + std::to_string(s.changed_matches) + " of " + std::to_string(s.compared_matches) +
+         " associations (" + pct + " %)";
+}
+
 void RunStats::add(const FrameStats& f) {
   ++frames;
   gated_pairs += f.gated_pairs;
   evaluated_pairs += f.evaluated_pairs;
   matches += f.matches;
   births += f.births;
+  if (f.compared) {
+    ++compared_frames;
+    compared_matches += f.compared_matches;
+    changed_matches += f.changed_matches;
+  }
   scorer_failures += f.scorer_failed ? 1 : 0;
 }
 
@@ -48,7 +80,7 @@ double Tracker::yes_threshold_for(const std::string& label) const {
 void Tracker::new_track(const Detection& det) {
   Track t;
   t.id = next_id_++;
-  t.label = det.label;
+  vote_for_label(t, det.label, config_.track_class);
   t.history.push_back(det);
   t.last = det;
   t.predicted = det.box;
@@ -89,13 +121,33 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
       run_stats_.first_scorer_error = "frame " + std::to_string(frame_index) + ": " + e.what();
     return;
   }
+  frame_stats_.evaluated_pairs = solve(scores_.p, scores_.evaluated, matches);
+  if (scores_.has_reference) {
+    // What the prior alone would have matched on the same tracks and detections.
+    std::vector<Match> reference;
+    solve(scores_.reference_p, scores_.reference_evaluated, reference);
+    frame_stats_.compared = true;
+    int both = 0;
+    for (const Match& m : matches) both += std::find(reference.begin(), reference.end(), m) != reference.end();
+    const int made = static_cast<int>(matches.size()), ref = static_cast<int>(reference.size());
+    frame_stats_.changed_matches = made + ref - 2 * both;
+    frame_stats_.compared_matches = made + ref - both;
+  }
+}
 
-  // Rows/cols per assignment group: one group per class when the class gate is on (AB3DMOT runs
-  // one tracker per class, with its own matching algorithm), else one group for everything.
+int Tracker::solve(const std::vector<float>& p_cells, const std::vector<std::uint8_t>& evaluated,
+                   std::vector<Match>& matches) {
+  const int nt = static_cast<int>(track_ptrs_.size()), nd = static_cast<int>(dets_.size());
+  matches.clear();
+  int counted = 0;
+  // Rows/cols per assignment group: one group per class (or class group) when the class gate is
+  // on (AB3DMOT runs one tracker per class, with its own matching algorithm), else one for all.
   std::vector<std::string> groups;
   if (config_.class_gate) {
-    for (const Track* t : track_ptrs_)
-      if (std::find(groups.begin(), groups.end(), t->label) == groups.end()) groups.push_back(t->label);
+    for (const Track* t : track_ptrs_) {
+      const std::string g = config_.group_of(t->label);
+      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    }
   } else {
     groups.push_back("");
   }
@@ -103,14 +155,15 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
   std::vector<double> thr(nt);
   for (int r = 0; r < nt; ++r) thr[r] = yes_threshold_for(track_ptrs_[r]->label);
   const bool before = config_.rule == FeasibilityRule::YesThresholdBefore;
+  const auto cell = [&](int r, int c) { return static_cast<std::size_t>(r) * nd + c; };
 
   for (const std::string& g : groups) {
     rows.clear();
     cols.clear();
     for (int r = 0; r < nt; ++r)
-      if (!config_.class_gate || track_ptrs_[r]->label == g) rows.push_back(r);
+      if (!config_.class_gate || config_.group_of(track_ptrs_[r]->label) == g) rows.push_back(r);
     for (int c = 0; c < nd; ++c)
-      if (!config_.class_gate || dets_[c].label == g) cols.push_back(c);
+      if (!config_.class_gate || config_.group_of(dets_[c].label) == g) cols.push_back(c);
     if (rows.empty() || cols.empty()) continue;
     sub_cost_.resize(static_cast<int>(rows.size()), static_cast<int>(cols.size()));
     int feasible = 0;
@@ -118,10 +171,10 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
       const int r = rows[i];
       for (int j = 0; j < static_cast<int>(cols.size()); ++j) {
         const int c = cols[j];
-        if (!gate_.at(r, c) || !scores_.was_evaluated(r, c)) continue;
-        float p = scores_.at(r, c);
+        if (!gate_.at(r, c) || !evaluated[cell(r, c)]) continue;
+        float p = p_cells[cell(r, c)];
         if (!std::isfinite(p)) continue;
-        ++frame_stats_.evaluated_pairs;
+        ++counted;
         p = std::clamp(p, 0.0f, 1.0f);
         if (before && p < thr[r]) continue;
         double cost = 1.0 - p;
@@ -132,14 +185,15 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
       }
     }
     if (feasible == 0) continue;
-    const AssignmentMethod method =
-        config_.class_gate ? config_.for_class(g).assignment : config_.defaults.assignment;
+    const AssignmentMethod method = config_.class_gate ? config_.for_class(track_ptrs_[rows.front()]->label).assignment
+                                                       : config_.defaults.assignment;
     for (auto [i, j] : solve_assignment(sub_cost_, method)) {
       const int r = rows[i], c = cols[j];
-      if (!before && scores_.at(r, c) < thr[r]) continue;  // AB3DMOT: threshold after assignment
+      if (!before && p_cells[cell(r, c)] < thr[r]) continue;  // AB3DMOT: threshold after assignment
       matches.emplace_back(r, c);
     }
   }
+  return counted;
 }
 
 const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
@@ -191,7 +245,7 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     if (static_cast<int>(t.history.size()) > config_.history_length)
       t.history.erase(t.history.begin(), t.history.end() - config_.history_length);
     t.last = d;
-    t.label = d.label;
+    vote_for_label(t, d.label, config_.track_class);
     ++t.hits;
     t.misses = 0;
     t.score_sum += d.score;

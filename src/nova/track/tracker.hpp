@@ -12,6 +12,7 @@
 //
 // One frame never throws on data: bad boxes are gated out, a scorer exception is counted in
 // FrameStats and leaves that frame's tracks unmatched.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,23 @@ struct FrameStats {
   int evaluated_pairs = 0;
   int matches = 0, births = 0, removals = 0, reported = 0;
   bool scorer_failed = false;
+  // When the scorer kept a reference (PairScores::has_reference, e.g. the LM on the kinematic
+  // prior): associations made by exactly one of the two decisions, and in either of them.
+  bool compared = false;
+  int changed_matches = 0, compared_matches = 0;
 };
 
 struct RunStats {
   long frames = 0, gated_pairs = 0, evaluated_pairs = 0, matches = 0, births = 0, scorer_failures = 0;
+  long compared_frames = 0, compared_matches = 0, changed_matches = 0;  // FrameStats::compared
   std::string first_scorer_error;
   void add(const FrameStats& f);
 };
+
+// "lm changed N of M associations (P %)": the run's associations made or refused differently from
+// the reference decision kept by the scorer (its prior), over those made by either; "" when the
+// scorer kept no reference.
+std::string changed_associations_line(const std::string& scorer_name, const RunStats& stats);
 
 // Whether a matched (or birth) detection confirms its track regardless of hits (confirm_score).
 bool confirms_by_score(const ClassTrackerConfig& c, const Detection& d);
@@ -62,6 +73,9 @@ class Tracker {
  private:
   double yes_threshold_for(const std::string& label) const;
   void associate(int frame_index, std::vector<Match>& matches);
+  // One-to-one matches from a score matrix (rows = track_ptrs_, cols = dets_) under the gate,
+  // the feasibility rule and the per-group assignment; returns the gated evaluated cells.
+  int solve(const std::vector<float>& p, const std::vector<std::uint8_t>& evaluated, std::vector<Match>& matches);
   void new_track(const Detection& det);
 
   TrackerConfig config_;

@@ -156,6 +156,13 @@ const ClassTrackerConfig& TrackerConfig::for_class(const std::string& label) con
   return it == classes.end() ? defaults : it->second;
 }
 
+std::string TrackerConfig::group_of(const std::string& label) const {
+  for (std::size_t g = 0; g < class_groups.size(); ++g)
+    if (std::find(class_groups[g].begin(), class_groups[g].end(), label) != class_groups[g].end())
+      return "#group" + std::to_string(g);
+  return label;
+}
+
 int TrackerConfig::max_max_age() const {
   int m = defaults.max_age;
   for (const auto& [_, c] : classes) m = std::max(m, c.max_age);
@@ -166,12 +173,39 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
                           TrackerConfig& config) {
   if (!node || node.IsNull()) return;
   std::vector<std::string> allowed = {"history", "class_gate", "rule", "distance_weight", "motion",
-                                      "report", "warmup_output", "output_score", "classes"};
+                                      "report", "warmup_output", "output_score", "classes",
+                                      "class_groups", "track_class"};
   allowed.insert(allowed.end(), kClassKeys.begin(), kClassKeys.end());
   check_known_keys(node, path, where, allowed);
 
   if (node["history"]) config.history_length = read_int(node["history"], path, where, "history", 1);
   if (node["class_gate"]) config.class_gate = read_bool(node["class_gate"], path, where, "class_gate");
+  if (const YAML::Node g = node["class_groups"]) {
+    config.class_groups.clear();
+    if (!is_none(g)) {
+      if (!g.IsSequence()) throw key_error(path, where, "class_groups", "expected a list of class lists, e.g. [[car, truck]]");
+      std::vector<std::string> seen;
+      for (const YAML::Node& group : g) {
+        if (!group.IsSequence() || group.size() == 0)
+          throw key_error(path, where, "class_groups", "each group must be a non-empty list of classes");
+        std::vector<std::string> labels;
+        for (const YAML::Node& l : group) {
+          const std::string label = read_string(l, path, where, "class_groups");
+          if (std::find(seen.begin(), seen.end(), label) != seen.end())
+            throw key_error(path, where, "class_groups", "class '" + label + "' is in more than one group");
+          seen.push_back(label);
+          labels.push_back(label);
+        }
+        config.class_groups.push_back(std::move(labels));
+      }
+    }
+  }
+  if (node["track_class"]) {
+    const std::string s = read_string(node["track_class"], path, where, "track_class");
+    if (s == "last") config.track_class = TrackClassRule::LastDetection;
+    else if (s == "vote") config.track_class = TrackClassRule::Vote;
+    else throw key_error(path, where, "track_class", "expected last or vote, got '" + s + "'");
+  }
   if (node["rule"]) {
     const std::string s = read_string(node["rule"], path, where, "rule");
     if (s == "yes_threshold") config.rule = FeasibilityRule::YesThresholdBefore;
@@ -230,6 +264,16 @@ std::string format_tracker_config(const TrackerConfig& c) {
   o << "tracker:\n";
   o << "  history: " << c.history_length << "\n";
   o << "  class_gate: " << (c.class_gate ? "true" : "false") << "\n";
+  if (!c.class_groups.empty()) {
+    o << "  class_groups: [";
+    for (std::size_t g = 0; g < c.class_groups.size(); ++g) {
+      o << (g ? ", [" : "[");
+      for (std::size_t i = 0; i < c.class_groups[g].size(); ++i) o << (i ? ", " : "") << c.class_groups[g][i];
+      o << "]";
+    }
+    o << "]\n";
+  }
+  o << "  track_class: " << (c.track_class == TrackClassRule::Vote ? "vote" : "last") << "\n";
   o << "  rule: " << to_string(c.rule) << "\n";
   o << "  distance_weight: " << c.distance_weight << "\n";
   o << "  motion: " << to_string(c.motion) << "\n";

@@ -4,7 +4,14 @@
 //
 //   tracker:
 //     history: 3                 # L, observations kept per track
-//     class_gate: true           # tracks only match detections of their own class
+//     class_gate: true           # tracks only match detections of their own class (or group)
+//     class_groups: none         # label-robust association (ours): with class_gate, a track may
+//                                #   also take a detection of another class in its group, e.g.
+//                                #   [[car, truck, bus, trailer], [motorcycle, bicycle]]; one
+//                                #   assignment per group
+//     track_class: last          # a track's class: last = the last matched detection's label (the
+//                                #   release); vote = the most frequent label of its matches (ours;
+//                                #   a label flip does not change the reported class)
 //     rule: yes_threshold        # yes_threshold: cells with p < yes thr are infeasible before the
 //                                #   assignment (NOVA); threshold_after: assign on every gated cell,
 //                                #   then drop matches with p < yes thr (AB3DMOT)
@@ -38,6 +45,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -55,6 +63,11 @@ enum class ReportedScore {
 enum class OutputScore {
   Frame,      // each row: the score the tracker reported at that frame
   TrackMean,  // each row: its track's mean over the sequence, on a dyadic step (offline)
+};
+// How a track's class (Track::label: reported, and the key of its per-class settings) is decided.
+enum class TrackClassRule {
+  LastDetection,  // the label of the last matched detection (NOVA release, AB3DMOT)
+  Vote,           // the most frequent label over the track's matched detections; ties keep the current
 };
 enum class FeasibilityRule {
   YesThresholdBefore,  // NOVA: feasible iff p >= yes threshold; no threshold afterwards
@@ -86,6 +99,10 @@ struct ClassTrackerConfig {
 struct TrackerConfig {
   int history_length = 3;               // L
   bool class_gate = true;
+  // Classes that may match each other under the class gate (no class in two groups); a class in no
+  // group forms its own.
+  std::vector<std::vector<std::string>> class_groups;
+  TrackClassRule track_class = TrackClassRule::LastDetection;
   FeasibilityRule rule = FeasibilityRule::YesThresholdBefore;
   double distance_weight = 0.0;         // [1/m]
   MotionModel motion = MotionModel::None;
@@ -96,6 +113,12 @@ struct TrackerConfig {
   std::map<std::string, ClassTrackerConfig> classes;  // full per-class settings (defaults + overrides)
 
   const ClassTrackerConfig& for_class(const std::string& label) const;
+  // The assignment group of a label: the index of its class group, or the label itself.
+  std::string group_of(const std::string& label) const;
+  // Whether a track of class `track_label` may be matched to a detection labelled `det_label`.
+  bool may_match(const std::string& track_label, const std::string& det_label) const {
+    return !class_gate || track_label == det_label || (!class_groups.empty() && group_of(track_label) == group_of(det_label));
+  }
   // The largest max_age over all classes (for bookkeeping).
   int max_max_age() const;
 };

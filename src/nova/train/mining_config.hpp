@@ -5,6 +5,7 @@
 #include <string>
 
 #include "nova/model/prompt.hpp"
+#include "nova/track/gt_matching.hpp"  // MatchMetric
 
 namespace nova::train {
 
@@ -12,12 +13,6 @@ namespace nova::train {
 enum class BoxSource {
   Detections,  // detector boxes tied to ground truth by gt_matching (identity-less clutter = negatives)
   GroundTruth, // ground-truth boxes themselves (no detector run); jitter makes positives imperfect
-};
-
-// How a detection is tied to a ground-truth box (per frame and class, Hungarian).
-enum class MatchMetric {
-  Iou3d,           // 3D IoU >= match_iou (KITTI, V2X)
-  CentreDistance,  // BEV centre distance <= match_distance (nuScenes-style)
 };
 
 struct MiningConfig {

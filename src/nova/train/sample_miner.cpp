@@ -6,7 +6,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
-#include "nova/train/gt_matching.hpp"
+#include "nova/track/gt_matching.hpp"
 
 namespace nova::train {
 

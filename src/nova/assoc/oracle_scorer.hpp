@@ -1,0 +1,36 @@
+#pragma once
+// OracleScorer — association decided by ground-truth identity, to measure the headroom of any
+// associator on the same detections: p = 1 when the candidate and the track's last detection are
+// tied to the same ground-truth object (Detection::gt_id, track/gt_matching.hpp), else 0. Untied
+// detections (gt_id −1, clutter) never continue a track; they start tracks of their own under the
+// same lifecycle. Motion, gating and the reported box stay with the wrapped scorer (the kinematic
+// one in `nova track --scorer oracle`), so the oracle differs from it in the decision alone.
+//
+// The caller ties the sequences to ground truth before tracking (ScorerSetup::gt_tie).
+#include <memory>
+
+#include "nova/track/pair_scorer.hpp"
+
+namespace nova {
+
+class OracleScorer : public PairScorer {
+ public:
+  explicit OracleScorer(std::unique_ptr<PairScorer> motion);
+
+  std::string name() const override { return "oracle"; }
+  void begin_sequence(const std::string& name) override { motion_->begin_sequence(name); }
+  void predict(std::span<Track* const> tracks, int frame) override { motion_->predict(tracks, frame); }
+  void score(const ScoreRequest& request, PairScores& scores) override;
+  void on_match(Track& track, const Detection& det) override { motion_->on_match(track, det); }
+  void on_birth(Track& track) override { motion_->on_birth(track); }
+  void on_miss(Track& track) override { motion_->on_miss(track); }
+  void on_remove(const Track& track) override { motion_->on_remove(track); }
+  Box3D report_box(const Track& track) const override { return motion_->report_box(track); }
+  // p is 0 or 1, so any threshold inside (0, 1] separates them.
+  std::optional<double> yes_threshold(const std::string&) const override { return 0.5; }
+
+ private:
+  std::unique_ptr<PairScorer> motion_;
+};
+
+}  // namespace nova
