@@ -34,9 +34,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // The metrics the summary keeps per row (those a row lacks are left out).
-const std::vector<std::string> kSummaryMetrics = {"sAMOTA", "AMOTA", "MOTA", "IDS", "FRAG", "HOTA", "FP", "FN"};
+const std::vector<std::string> kSummaryMetrics = {"sAMOTA", "AMOTA", "MOTA", "IDS", "FRAG", "HOTA", "FP", "FN", "GT"};
 
-// Runs a registered command in-process (argv[0] is the command's name, as main passes it).
+// Runs a registered command in-process (its arguments only, as main passes them).
 int run_command(const std::string& group, const std::string& name, std::vector<std::string> argv) {
   nova::cli::Command* cmd = nullptr;
   if (group.empty()) {
@@ -47,7 +47,6 @@ int run_command(const std::string& group, const std::string& name, std::vector<s
     if (auto it = r.find(name); it != r.end()) cmd = &it->second;
   }
   if (!cmd) throw nova::Error("nova crossval: command '" + group + " " + name + "' is not built into this binary");
-  argv.insert(argv.begin(), name);
   std::vector<char*> ptrs;
   for (auto& a : argv) ptrs.push_back(a.data());
   return cmd->run(static_cast<int>(ptrs.size()), ptrs.data());
@@ -267,6 +266,8 @@ int run_crossval_cmd(int argc, char** argv) {
         for (const auto& pf : per_fold) {
           auto it = pf.find(row);
           if (it == pf.end()) continue;
+          // A fold without ground truth of this row says nothing about it.
+          if (auto gt = it->second.find("GT"); gt != it->second.end() && !(gt->second > 0)) continue;
           auto mv = it->second.find(m);
           if (mv != it->second.end() && std::isfinite(mv->second)) vals.push_back(mv->second);
         }
@@ -292,7 +293,7 @@ int run_crossval_cmd(int argc, char** argv) {
   const bool nuscenes = format_name == "nuscenes";
   const std::vector<std::string> shown = nuscenes ? std::vector<std::string>{"AMOTA", "MOTA", "IDS", "FRAG", "HOTA"}
                                                   : std::vector<std::string>{"sAMOTA", "MOTA", "IDS", "FRAG", "HOTA"};
-  std::printf("out-of-fold, %d folds over %zu sequences (pooled; fold min..max)\n", k, names.size());
+  std::printf("out-of-fold, %d folds over %zu sequences (pooled; min..max over the folds holding the class)\n", k, names.size());
   std::vector<std::string> rows;
   for (const auto& c : preset.split.classes()) rows.push_back(c);
   for (const char* a : {"Base", "Novel", "All"}) rows.push_back(a);

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
 
 #include "nova/core/iou.hpp"
 #include "nova/track/tracker.hpp"
@@ -399,4 +402,93 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   out = t2.step(frame(6, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
+}
+
+// Label-robust association: a car whose detector calls it "truck" in one frame keeps one track and
+// one class with track_class: vote and a [car, truck] group; the release's rule (last label, class
+// gate without groups) splits it into a short wrong-class track.
+TEST(Tracker, TrackKeepsOneClassAcrossLabelFlips) {
+  const std::vector<std::string> labels = {"car", "car", "truck", "car", "truck", "car"};
+  auto run = [&](TrackerConfig c) {
+    TestScorer s;
+    Tracker t(c, s);
+    t.begin_sequence("seq");
+    std::vector<std::pair<int, std::string>> out;  // (id, reported class) per frame
+    for (int i = 0; i < static_cast<int>(labels.size()); ++i) {
+      const auto& objs = t.step(frame(i, {det(0.2 * i, labels[i])}));
+      for (const auto& o : objs) out.emplace_back(o.track_id, o.det.label);
+    }
+    return out;
+  };
+  TrackerConfig robust = base_config();
+  robust.class_groups = {{"car", "truck"}};
+  robust.track_class = TrackClassRule::Vote;
+  const auto r = run(robust);
+  ASSERT_EQ(r.size(), labels.size());
+  for (const auto& [id, label] : r) {
+    EXPECT_EQ(id, 1);
+    EXPECT_EQ(label, "car");
+  }
+
+  // Groups without the vote: one track, but its class follows the flips.
+  TrackerConfig groups_only = base_config();
+  groups_only.class_groups = {{"car", "truck"}};
+  const auto g = run(groups_only);
+  ASSERT_EQ(g.size(), labels.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(g[i].first, 1);
+    EXPECT_EQ(g[i].second, labels[i]);
+  }
+
+  // The release's class gate: the truck frames form a track of their own, reported as truck.
+  const auto plain = run(base_config());
+  std::set<int> ids_seen;
+  int truck_rows = 0;
+  for (const auto& [id, label] : plain) {
+    ids_seen.insert(id);
+    truck_rows += label == "truck";
+  }
+  EXPECT_EQ(ids_seen.size(), 2u);
+  EXPECT_EQ(truck_rows, 2);
+}
+
+TEST(Tracker, VoteNeedsStrictlyMoreMatchesToChangeClass) {
+  TestScorer s;
+  TrackerConfig c = base_config();
+  c.class_gate = false;
+  c.track_class = TrackClassRule::Vote;
+  Tracker t(c, s);
+  t.begin_sequence("seq");
+  t.step(frame(0, {det(0.0, "bus")}));
+  t.step(frame(1, {det(0.1, "truck")}));  // 1 : 1 — a tie keeps bus
+  EXPECT_EQ(t.tracks().at(0).label, "bus");
+  t.step(frame(2, {det(0.2, "truck")}));  // 1 : 2 — truck
+  EXPECT_EQ(t.tracks().at(0).label, "truck");
+}
+
+TEST(TrackerConfig, ClassGroupsAndTrackClassParse) {
+  const TrackerConfig c = parse_tracker_config(
+      YAML::Load("{class_groups: [[car, truck, bus], [bicycle, motorcycle]], track_class: vote}"), "p.yaml");
+  ASSERT_EQ(c.class_groups.size(), 2u);
+  EXPECT_EQ(c.track_class, TrackClassRule::Vote);
+  EXPECT_EQ(c.group_of("truck"), c.group_of("bus"));
+  EXPECT_NE(c.group_of("truck"), c.group_of("bicycle"));
+  EXPECT_EQ(c.group_of("pedestrian"), "pedestrian");
+  EXPECT_TRUE(c.may_match("car", "bus"));
+  EXPECT_FALSE(c.may_match("car", "bicycle"));
+  EXPECT_FALSE(c.may_match("pedestrian", "car"));
+  EXPECT_NE(format_tracker_config(c).find("class_groups: [[car, truck, bus], [bicycle, motorcycle]]"), std::string::npos);
+  EXPECT_NE(format_tracker_config(c).find("track_class: vote"), std::string::npos);
+  auto error_of = [](const char* yaml) {
+    try {
+      parse_tracker_config(YAML::Load(yaml), "p.yaml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of("{class_groups: [[car, truck], [truck]]}"),
+            "p.yaml: tracker.class_groups: class 'truck' is in more than one group");
+  EXPECT_EQ(error_of("{class_groups: [car, truck]}"), "p.yaml: tracker.class_groups: each group must be a non-empty list of classes");
+  EXPECT_EQ(error_of("{track_class: majority}"), "p.yaml: tracker.track_class: expected last or vote, got 'majority'");
 }

@@ -114,7 +114,7 @@ ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
   if (ctx.preset.dataset == "nuscenes") tie.metric = MatchMetric::CentreDistance;
   const YAML::Node sec = ctx.preset.section("oracle");
   if (sec && !sec.IsNull()) {
-    check_known_keys(sec, ctx.preset.path, "oracle", {"match", "iou", "distance"});
+    check_known_keys(sec, ctx.preset.path, "oracle", {"match", "iou", "distance", "same_class"});
     std::string match;
     read_optional(sec, "match", match, ctx.preset.path, "oracle");
     if (match == "iou_3d") tie.metric = MatchMetric::Iou3d;
@@ -123,12 +123,14 @@ ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
       throw Error(ctx.preset.path + ": oracle.match: expected iou_3d or centre_distance, got '" + match + "'");
     read_optional(sec, "iou", tie.min_iou, ctx.preset.path, "oracle");
     read_optional(sec, "distance", tie.max_distance, ctx.preset.path, "oracle");
+    read_optional(sec, "same_class", tie.same_class, ctx.preset.path, "oracle");
     if (!(tie.min_iou > 0 && tie.min_iou <= 1)) throw Error(ctx.preset.path + ": oracle.iou: must lie in (0, 1]");
     if (!(tie.max_distance > 0 && tie.max_distance < 1e6)) throw Error(ctx.preset.path + ": oracle.distance: must be > 0");
   }
   std::ostringstream d;
   d << "oracle:\n  match: " << (tie.metric == MatchMetric::Iou3d ? "iou_3d" : "centre_distance")
-    << "\n  iou: " << tie.min_iou << "\n  distance: " << tie.max_distance << "\n";
+    << "\n  iou: " << tie.min_iou << "\n  distance: " << tie.max_distance
+    << "\n  same_class: " << (tie.same_class ? "true" : "false") << "\n";
   s.description += d.str();
   s.scorer = std::make_unique<OracleScorer>(std::move(s.scorer));
   s.gt_tie = tie;
@@ -136,7 +138,7 @@ ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
 }
 
 void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie) {
-  for (Sequence& seq : sequences) tie_sequence_to_gt(seq, tie.metric, tie.min_iou, tie.max_distance);
+  for (Sequence& seq : sequences) tie_sequence_to_gt(seq, tie.metric, tie.min_iou, tie.max_distance, tie.same_class);
 }
 
 }  // namespace nova

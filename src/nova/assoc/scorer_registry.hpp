@@ -47,6 +47,7 @@ struct GtTie {
   MatchMetric metric = MatchMetric::Iou3d;
   double min_iou = 0.25;      // [IoU] for Iou3d
   double max_distance = 2.0;  // [m] for CentreDistance
+  bool same_class = false;    // false: a detection ties to GT of any label (label flips stay the object)
 };
 
 struct ScorerSetup {
@@ -82,7 +83,7 @@ struct ScorerRegistrar {
 ScorerSetup make_kinematic_scorer(const ScorerContext& context);
 // The built-in oracle (assoc/oracle_scorer.hpp): the kinematic scorer's motion, lifecycle and
 // gates, association by GT identity. The tie comes from the preset's optional section
-//   oracle: {match: iou_3d | centre_distance, iou: 0.25, distance: 2.0}
+//   oracle: {match: iou_3d | centre_distance, iou: 0.25, distance: 2.0, same_class: false}
 // (default: centre_distance 2 m for nuScenes presets, else iou_3d 0.25, as the training labels).
 ScorerSetup make_oracle_scorer(const ScorerContext& context);
 // Ties every sequence's detections to its ground truth (throws nova::Error naming a sequence

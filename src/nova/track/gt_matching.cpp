@@ -7,7 +7,7 @@
 namespace nova {
 
 MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObject>& gt,
-                           MatchMetric metric, double min_iou, double max_distance) {
+                           MatchMetric metric, double min_iou, double max_distance, bool same_class) {
   MatchStats stats;
   stats.detections = static_cast<long>(dets.size());
   for (auto& d : dets) d.gt_id = -1;
@@ -23,7 +23,7 @@ MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObj
   for (size_t i = 0; i < dets.size(); ++i) {
     for (size_t j = 0; j < gt_rows.size(); ++j) {
       const GtObject& g = gt[gt_rows[j]];
-      if (g.label != dets[i].label) continue;
+      if (same_class && g.label != dets[i].label) continue;
       if (metric == MatchMetric::Iou3d) {
         const double iou = iou_3d(dets[i].box, g.box);
         if (iou >= min_iou) m.at(static_cast<int>(i), static_cast<int>(j)) = 1.0 - iou;
@@ -40,7 +40,8 @@ MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObj
   return stats;
 }
 
-MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou, double max_distance) {
+MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou, double max_distance,
+                              bool same_class) {
   if (!seq.has_gt)
     throw Error("sequence " + seq.name + ": no ground truth (training needs labels, e.g. label_02/" + seq.name +
                 ".txt)");
@@ -48,7 +49,7 @@ MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou,
   for (auto& f : seq.frames) {
     static const std::vector<GtObject> kNone;
     const auto& gt = f.index < static_cast<int>(seq.gt.size()) ? seq.gt[f.index] : kNone;
-    const MatchStats s = tie_frame_to_gt(f.detections, gt, metric, min_iou, max_distance);
+    const MatchStats s = tie_frame_to_gt(f.detections, gt, metric, min_iou, max_distance, same_class);
     total.detections += s.detections;
     total.matched += s.matched;
     total.gt_boxes += s.gt_boxes;

@@ -24,11 +24,14 @@ struct MatchStats {
 
 // One frame: sets dets[i].gt_id (−1 first) from `gt` (DontCare / id −1 / unlabelled rows never
 // match). Cost = 1 − IoU (Iou3d) or the distance (CentreDistance); infeasible beyond the threshold.
+// same_class: a detection ties only to GT of its own label (training labels); false ties across
+// labels (the oracle of label-robust association: a car called "truck" is still that car).
 MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObject>& gt,
-                           MatchMetric metric, double min_iou, double max_distance);
+                           MatchMetric metric, double min_iou, double max_distance, bool same_class = true);
 
 // Every frame of a sequence. Throws nova::Error "sequence NAME: no ground truth ..." when the
 // sequence has none.
-MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou, double max_distance);
+MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou, double max_distance,
+                              bool same_class = true);
 
 }  // namespace nova

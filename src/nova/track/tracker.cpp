@@ -298,6 +298,7 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     TrackedObject o;
     o.track_id = t.id;
     o.det = t.last;
+    o.det.label = t.label;  // the track's class (track_class), not necessarily the last detection's
     o.det.frame = frame.index;
     // A lost track's last detection is stale; the motion state has moved on with the object.
     o.det.box = config_.report_state ? motion_[t.slot].box() : scorer_.report_box(t);
