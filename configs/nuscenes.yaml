@@ -10,6 +10,8 @@ novel: [truck, bus, motorcycle]
 tracker:
   history: 3
   class_gate: false
+  track_class: vote          # ours: a track's class is the most frequent label of its matches, so a car
+                             # the detector calls "truck" now and then stays one car track (last = release)
   rule: yes_threshold
   yes_threshold: 0.5
   distance_weight: 0.05      # [1/m]
@@ -31,9 +33,32 @@ tracker:
 # Language-model scorer (DESIGN.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
+  model: models/nova-tiny-nuscenes-sim  # bundled open-vocabulary model (simulated scenes); --model overrides
   hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
   geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
   bf16: false                # fp32 reference; true = bf16 autocast (oneDNN)
-  threads: 0                 # torch threads, 0 = all cores
+  threads: 1                 # torch threads (0 = all cores)
   max_tokens_per_forward: 6144
   max_candidates_per_row: 48
+  # The LM refines the kinematic scorer (assoc/prior_fused_scorer.hpp): asked only about the pairs
+  # the kinematic scorer accepts, a clear "No" (p_yes < veto) makes the pair infeasible.
+  kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}
+
+# Training the open-vocabulary model on simulated scenes (nova simulate --preset
+# configs/sim/nuscenes.yaml --format nuscenes): detections tied to GT by BEV centre distance (any label),
+# Novel classes (truck, bus, motorcycle) and unlisted labels trained as Unknown.
+train:
+  seed: 0
+  source: detections
+  detector: sim_ov
+  match: {metric: centre_distance, distance: 2.0, same_class: false}  # a flipped label is still the object
+  history_length: 3
+  ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1}
+  hard_k: 3
+  jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
+  hybrid_prompting: true
+  geometry_frame: absolute
+  val_samples: 2000
+  scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
+            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
+            max_samples_per_epoch: 7200}

@@ -11,6 +11,8 @@
 #include "nova/core/error.hpp"
 #include "nova/data/dataset_format.hpp"
 #include "nova/data/preset.hpp"
+#include "nova/assoc/scorer_registry.hpp"
+#include "nova/train/on_policy_pairs.hpp"
 #include "nova/train/scratch_model.hpp"
 #include "nova/train/train_config.hpp"
 #include "nova/train/trainer.hpp"
@@ -116,6 +118,21 @@ int run_train(int argc, char** argv) {
     std::fprintf(stderr, "# nova train: preset %s, data %s, out %s\n# effective config: %s\n# train: %zu sequences, val: %zu\n",
                  preset.path.c_str(), args.get("data").c_str(), opt.out_dir.c_str(), eff.dump().c_str(),
                  train_seqs.size(), val_seqs.size());
+  }
+  if (config.mining.ratio_on_policy > 0) {
+    // The pairs the kinematic scorer would show the LM on the training sequences, labelled by GT.
+    std::vector<nova::Sequence> tied = train_seqs;
+    nova::GtTie tie{config.mining.match_metric, config.mining.match_iou, config.mining.match_distance,
+                    config.mining.match_same_class};
+    nova::tie_sequences_to_gt(tied, tie);
+    nova::ScorerSetup kinematic = nova::make_kinematic_scorer(nova::ScorerContext{preset, {}});
+    kinematic.tracker.history_length = config.mining.history_length;
+    nova::train::OnPolicyStats st;
+    opt.on_policy = nova::train::collect_on_policy_pairs(tied, kinematic, &st);
+    if (opt.distributed.rank == 0)
+      std::fprintf(stderr, "# on-policy pairs (kinematic tracker on the train sequences): %ld, %ld true continuations, "
+                           "drawn at ratio %g\n", st.pairs, st.same, config.mining.ratio_on_policy);
+    if (opt.on_policy.empty()) throw nova::Error("nova train: train.ratios.on_policy > 0 but the tracker asked no pair");
   }
   const auto result = nova::train::train_model(config, preset.split, std::move(train_seqs), std::move(val_seqs), opt);
   if (opt.distributed.rank == 0)

@@ -20,6 +20,9 @@ struct MiningConfig {
   MatchMetric match_metric = MatchMetric::Iou3d;
   double match_iou = 0.25;          // [IoU]
   double match_distance = 2.0;      // [m]
+  // Tie a detection only to GT of its own label (the release's per-class rule); false ties across
+  // labels, so a car the detector calls "truck" is a positive of the car's track (label-robust).
+  bool match_same_class = true;
   int history_length = 3;           // L: observations shown before the candidate
   int max_history_gap = 4;          // [frames] a history older than this before the candidate is a dead track
   // Kind ratios (need not sum to 1; normalised): jittered positive, hard, local, random negative.
@@ -27,6 +30,10 @@ struct MiningConfig {
   double ratio_hard = 0.4;
   double ratio_local = 0.0;
   double ratio_random = 0.1;
+  // On-policy pairs (ours): (track, candidate) pairs the tracker itself asks about when run over
+  // the training sequences (train/on_policy_pairs.hpp), labelled by GT identity; drawn at this ratio
+  // among the kinds when the trainer was given any.
+  double ratio_on_policy = 0.0;
   int hard_k = 3;                   // hard negative: uniform among the k nearest other identities
   double local_radius = 4.0;        // [m] local negative: any other identity within this centre distance
   double jitter_centre = 0.2;       // [m] σ on each centre axis (positives)

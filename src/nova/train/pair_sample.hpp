@@ -10,7 +10,7 @@
 
 namespace nova::train {
 
-enum class SampleKind { Positive, HardNegative, LocalNegative, RandomNegative };
+enum class SampleKind { Positive, HardNegative, LocalNegative, RandomNegative, OnPolicy };
 const char* to_string(SampleKind k);
 
 struct PairSample {

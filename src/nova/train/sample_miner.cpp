@@ -16,6 +16,7 @@ const char* to_string(SampleKind k) {
     case SampleKind::HardNegative: return "hard";
     case SampleKind::LocalNegative: return "local";
     case SampleKind::RandomNegative: return "random";
+    case SampleKind::OnPolicy: return "on_policy";
   }
   return "?";
 }
@@ -48,7 +49,8 @@ SampleMiner::SampleMiner(std::vector<Sequence> sequences, const ClassSplit& spli
       throw Error("sequence " + seq.name + ": no ground truth (training needs labels, e.g. label_02/" + seq.name +
                   ".txt)");
     if (config_.source == BoxSource::Detections)
-      tie_sequence_to_gt(seq, config_.match_metric, config_.match_iou, config_.match_distance);
+      tie_sequence_to_gt(seq, config_.match_metric, config_.match_iou, config_.match_distance,
+                         config_.match_same_class);
     auto& pool = pools_[s];
     pool.resize(seq.frames.size());
     std::map<int, size_t> track_index;  // GT id → index in tracks_[s]
@@ -154,12 +156,13 @@ PairSample SampleMiner::sample(const std::vector<uint32_t>& order, int epoch, st
   while (n_local < others.size() && others[n_local].first <= config_.local_radius) ++n_local;
 
   // Kind by ratio among the kinds this anchor can produce.
-  std::array<double, 4> w{config_.ratio_positive, others.empty() ? 0.0 : config_.ratio_hard,
-                          n_local == 0 ? 0.0 : config_.ratio_local, others.empty() ? 0.0 : config_.ratio_random};
-  const double total = w[0] + w[1] + w[2] + w[3];
+  std::array<double, 5> w{config_.ratio_positive, others.empty() ? 0.0 : config_.ratio_hard,
+                          n_local == 0 ? 0.0 : config_.ratio_local, others.empty() ? 0.0 : config_.ratio_random,
+                          on_policy_.empty() ? 0.0 : config_.ratio_on_policy};
+  const double total = w[0] + w[1] + w[2] + w[3] + w[4];
   double u = rng.uniform() * total;
   int kind = 0;
-  while (kind < 3 && (u >= w[kind] || w[kind] == 0)) {
+  while (kind < 4 && (u >= w[kind] || w[kind] == 0)) {
     u -= w[kind];
     ++kind;
   }
@@ -185,6 +188,8 @@ PairSample SampleMiner::sample(const std::vector<uint32_t>& order, int epoch, st
     case SampleKind::RandomNegative:
       s.candidate = pool[others[rng.uniform_index(others.size())].second];
       break;
+    case SampleKind::OnPolicy:
+      return on_policy_[rng.uniform_index(on_policy_.size())];  // as the tracker asked it, no jitter
   }
   if (!s.same) {
     s.iou_target = 0;

@@ -25,6 +25,9 @@ class SampleMiner {
   SampleMiner(std::vector<Sequence> sequences, const ClassSplit& split, const MiningConfig& config);
 
   std::size_t num_anchors() const { return anchors_.size(); }
+  // Pairs recorded from the tracker (train/on_policy_pairs.hpp), drawn at config.ratio_on_policy.
+  void set_on_policy(std::vector<PairSample> pairs) { on_policy_ = std::move(pairs); }
+  std::size_t num_on_policy() const { return on_policy_.size(); }
   const MiningConfig& config() const { return config_; }
   const std::vector<Sequence>& sequences() const { return sequences_; }
 
@@ -68,6 +71,7 @@ class SampleMiner {
   std::vector<std::vector<std::vector<Detection>>> pools_;  // [seq][frame] → candidates at that frame
   std::vector<std::vector<TrackObs>> tracks_;               // [seq] → tracks with observations
   std::vector<Anchor> anchors_;
+  std::vector<PairSample> on_policy_;
 
   Box3D jitter(const Box3D& b, SampleRng& rng) const;
 };

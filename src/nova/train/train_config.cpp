@@ -75,7 +75,7 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
     throw Error(path + ": train.source: '" + source + "' is not one of detections, gt");
   read_optional(n, "detector", c.detector, path, sec);
   if (const YAML::Node mt = n["match"]) {
-    check_known_keys(mt, path, "train.match", {"metric", "iou", "distance"});
+    check_known_keys(mt, path, "train.match", {"metric", "iou", "distance", "same_class"});
     std::string metric = "iou_3d";
     read_optional(mt, "metric", metric, path, "train.match");
     if (metric == "iou_3d")
@@ -86,17 +86,20 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
       throw Error(path + ": train.match.metric: '" + metric + "' is not one of iou_3d, centre_distance");
     read_optional(mt, "iou", m.match_iou, path, "train.match");
     read_optional(mt, "distance", m.match_distance, path, "train.match");
+    read_optional(mt, "same_class", m.match_same_class, path, "train.match");
   }
   read_optional(n, "history_length", m.history_length, path, sec);
   read_optional(n, "max_history_gap", m.max_history_gap, path, sec);
   if (m.history_length < 1) throw Error(path + ": train.history_length: must be >= 1");
   if (m.max_history_gap < 1) throw Error(path + ": train.max_history_gap: must be >= 1");
   if (const YAML::Node r = n["ratios"]) {
-    check_known_keys(r, path, "train.ratios", {"positive", "hard", "local", "random"});
+    check_known_keys(r, path, "train.ratios", {"positive", "hard", "local", "random", "on_policy"});
     read_optional(r, "positive", m.ratio_positive, path, "train.ratios");
     read_optional(r, "hard", m.ratio_hard, path, "train.ratios");
     read_optional(r, "local", m.ratio_local, path, "train.ratios");
     read_optional(r, "random", m.ratio_random, path, "train.ratios");
+    read_optional(r, "on_policy", m.ratio_on_policy, path, "train.ratios");
+    if (!(m.ratio_on_policy >= 0 && m.ratio_on_policy <= 1000)) throw Error(path + ": train.ratios.on_policy: must be in [0, 1000]");
     for (double v : {m.ratio_positive, m.ratio_hard, m.ratio_local, m.ratio_random})
       if (!(v >= 0)) throw Error(path + ": train.ratios: every ratio must be >= 0");
   }
@@ -161,11 +164,12 @@ nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
   j["detector"] = c.detector;
   j["match"] = {{"metric", m.match_metric == MatchMetric::Iou3d ? "iou_3d" : "centre_distance"},
                 {"iou", m.match_iou},
-                {"distance", m.match_distance}};
+                {"distance", m.match_distance},
+                {"same_class", m.match_same_class}};
   j["history_length"] = m.history_length;
   j["max_history_gap"] = m.max_history_gap;
   j["ratios"] = {{"positive", m.ratio_positive}, {"hard", m.ratio_hard}, {"local", m.ratio_local},
-                 {"random", m.ratio_random}};
+                 {"random", m.ratio_random}, {"on_policy", m.ratio_on_policy}};
   j["hard_k"] = m.hard_k;
   j["local_radius"] = m.local_radius;
   j["jitter"] = {{"centre", m.jitter_centre}, {"size", m.jitter_size}, {"yaw", m.jitter_yaw}};

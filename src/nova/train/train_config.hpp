@@ -6,7 +6,7 @@
 //     seed: 0
 //     source: detections            # detections | gt (jittered ground-truth boxes only)
 //     detector: pointrcnn
-//     match: {metric: iou_3d, iou: 0.25, distance: 2.0}   # metric: iou_3d | centre_distance
+//     match: {metric: iou_3d, iou: 0.25, distance: 2.0, same_class: true}   # metric: iou_3d | centre_distance
 //     history_length: 3
 //     max_history_gap: 4
 //     ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1}

@@ -141,7 +141,8 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
 
   // Data first: a bad data folder fails before any model work.
   if (train_sequences.empty()) throw Error("train: no training sequences");
-  const SampleMiner miner(std::move(train_sequences), split, config.mining);
+  SampleMiner miner(std::move(train_sequences), split, config.mining);
+  if (config.mining.ratio_on_policy > 0) miner.set_on_policy(options.on_policy);
   std::unique_ptr<SampleMiner> val_miner;
   if (!val_sequences.empty()) val_miner = std::make_unique<SampleMiner>(std::move(val_sequences), split, config.mining);
   long n_epoch = static_cast<long>(miner.num_anchors());

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "nova/train/pair_sample.hpp"
+
 #include "nova/data/class_split.hpp"
 #include "nova/data/detection.hpp"
 #include "nova/train/distributed.hpp"
@@ -32,6 +34,8 @@ struct TrainerOptions {
   bool progress = true;         // progress bar on stderr (rank 0)
   bool export_model = true;     // write the HF model directory into out_dir after each epoch
   DistributedEnv distributed;   // single process by default
+  // On-policy pairs (train/on_policy_pairs.hpp) mixed in at mining.ratio_on_policy; empty: none.
+  std::vector<PairSample> on_policy;
 };
 
 struct EpochReport {

@@ -87,6 +87,19 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
     else if (k == "threads") c.scorer.threads = parse_count(v, where);
     else if (k == "max_tokens_per_forward") c.scorer.max_tokens_per_forward = parse_count(v, where);
     else if (k == "max_candidates_per_row") c.scorer.max_candidates_per_row = parse_count(v, where);
+    else if ((k == "veto" || k == "weight" || k == "veto_margin") && c.kinematic_prior) {
+      // The prior-fusion settings (lm.kinematic_prior), for grids without editing the preset.
+      double x = 0;
+      try {
+        std::size_t used = 0;
+        x = std::stod(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        throw Error(where + ": expected a number, got '" + v.substr(0, 80) + "'");
+      }
+      (k == "veto" ? c.kinematic_prior->veto : k == "weight" ? c.kinematic_prior->weight : c.kinematic_prior->veto_margin) = x;
+      if (const std::string e = prior_fusion_error(*c.kinematic_prior); !e.empty()) throw Error(where + ": " + e);
+    }
     else throw Error(where + ": unknown lm scorer option");
   }
   if (c.scorer.max_tokens_per_forward < 64) throw Error(path + ": lm.max_tokens_per_forward: must be >= 64");
