@@ -42,7 +42,7 @@ lm:
   max_candidates_per_row: 48
   # The LM refines the kinematic scorer (assoc/prior_fused_scorer.hpp): asked only about the pairs
   # the kinematic scorer accepts, a clear "No" (p_yes < veto) makes the pair infeasible.
-  kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}
+  kinematic_prior: {weight: 0, veto: 0.2, veto_margin: 1, suppress_vetoed: false}
 
 # Training the open-vocabulary model on simulated scenes (nova simulate --preset
 # configs/sim/nuscenes.yaml --format nuscenes): detections tied to GT by BEV centre distance (any label),
@@ -53,12 +53,13 @@ train:
   detector: sim_ov
   match: {metric: centre_distance, distance: 2.0, same_class: false}  # a flipped label is still the object
   history_length: 3
-  ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1}
+  ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1, on_policy: 1.0}  # on_policy: the pairs the
+                             # kinematic tracker asks about on the training scenes (ours; 0 = the release)
   hard_k: 3
   jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
   hybrid_prompting: true
   geometry_frame: absolute
   val_samples: 2000
   scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
-            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
-            max_samples_per_epoch: 7200}
+            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 8,
+            max_samples_per_epoch: 7200}   # 8 epochs below: ~5 min on this 2-core machine

@@ -24,4 +24,24 @@ echo "[demo] tracking with the $SCORER scorer"
 echo "[demo] evaluating (KITTI protocol, 3D IoU 0.25)"
 "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$OUT/data" --results "$OUT/results" \
   --json "$OUT/eval.json" --markdown "$OUT/eval.md"
-echo "[demo] results in $OUT/ (eval.json, eval.md)"
+
+# The same detections with the kinematic baseline and the oracle (association by ground-truth
+# identity: the headroom of any associator), side by side with the LM.
+echo "[demo] kinematic, lm and oracle on the same detections (sAMOTA / MOTA / IDS / FRAG / HOTA)"
+mkdir -p "$OUT/compare"
+for S in kinematic lm oracle; do
+  "$NOVA" track --config configs/kitti.yaml --data "$OUT/data" --detector sim_ov --scorer "$S" --quiet \
+    --out "$OUT/compare/$S" 2> "$OUT/compare/$S.log" || { cat "$OUT/compare/$S.log"; exit 1; }
+  "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$OUT/data" --results "$OUT/compare/$S" \
+    --no-per-sequence > "$OUT/compare/$S.txt" 2> /dev/null
+done
+printf "%-12s %-10s %8s %8s %6s %6s %8s\n" class scorer sAMOTA MOTA IDS FRAG HOTA
+for row in Car Pedestrian Cyclist Base Novel; do
+  for S in kinematic lm oracle; do
+    awk -v row="$row" -v s="$S" 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i }
+      $1 == row { printf "%-12s %-10s %8s %8s %6s %6s %8s\n", row, s, $col["sAMOTA"], $col["MOTA"], $col["IDS"], $col["FRAG"], $col["HOTA"] }' \
+      "$OUT/compare/$S.txt"
+  done
+done
+grep -h "changed" "$OUT/compare/lm.log" | sed 's/^# /[demo] /'
+echo "[demo] results in $OUT/ (eval.json, eval.md; compare/ for the three scorers)"
