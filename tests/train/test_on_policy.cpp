@@ -98,3 +98,33 @@ TEST(OnPolicyPairs, CarryTheTrackersHistoryAndTheRightLabels) {
   EXPECT_EQ(same, 22);       // 2 cars x frames 1..11, each continuation asked once
   EXPECT_GT(different, 10);  // the neighbour in the gate, and the clutter
 }
+
+TEST(OnPolicyPairs, MinerDrawsThemAtTheirRatio) {
+  std::vector<Sequence> seqs = {side_by_side()};
+  tie_sequence_to_gt(seqs[0], MatchMetric::Iou3d, 0.25, 2.0);
+  ScorerSetup setup = kinematic_setup();
+  auto pairs = collect_on_policy_pairs(seqs, setup);
+  ClassSplit split({"car"}, {}, {"car"}, {});
+  MiningConfig mc;  // positive 0.5, hard 0.4, random 0.1
+  mc.ratio_on_policy = 1.0;
+  auto count = [&](const MiningConfig& c, bool give) {
+    SampleMiner m(seqs, split, c);
+    if (give) m.set_on_policy(pairs);
+    long on = 0, n = 0;
+    for (int e = 0; e < 20; ++e) {
+      auto s = m.stream(e);
+      PairSample p;
+      while (s.next(p)) {
+        ++n;
+        on += p.kind == SampleKind::OnPolicy;
+      }
+    }
+    return std::pair<long, long>{on, n};
+  };
+  const auto [on, n] = count(mc, true);
+  ASSERT_GT(n, 300);
+  EXPECT_NEAR(static_cast<double>(on) / n, 0.5, 0.08);  // 1.0 of 2.0 total weight
+  EXPECT_EQ(count(mc, false).first, 0);                 // none given: the paper's kinds only
+  MiningConfig off;
+  EXPECT_EQ(count(off, true).first, 0);                 // ratio 0: none drawn
+}
