@@ -46,7 +46,7 @@ int run_command(const std::string& group, const std::string& name, std::vector<s
     auto& r = nova::cli::group_registry(group);
     if (auto it = r.find(name); it != r.end()) cmd = &it->second;
   }
-  if (!cmd) throw nova::Error("nova crossval: command '" + group + " " + name + "' is not built into this binary");
+  if (!cmd) throw nova::Error("command '" + group + " " + name + "' is not built into this binary");
   std::vector<char*> ptrs;
   for (auto& a : argv) ptrs.push_back(a.data());
   return cmd->run(static_cast<int>(ptrs.size()), ptrs.data());
@@ -121,7 +121,7 @@ void evaluate(const nova::DatasetPreset& preset, const std::string& format, cons
     }
     run_command("eval", "nuscenes", a);
   } else {
-    throw nova::Error("nova crossval: no evaluation for dataset format '" + format + "' (kitti, nuscenes)");
+    throw nova::Error("no evaluation for dataset format '" + format + "' (kitti, nuscenes)");
   }
 }
 
@@ -164,15 +164,15 @@ int run_crossval_cmd(int argc, char** argv) {
   const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
   const std::string format_name = args.has("dataset") ? args.get("dataset") : preset.dataset;
   if (format_name != "kitti" && format_name != "nuscenes")
-    throw nova::Error("nova crossval: dataset format '" + format_name + "' has no pooled evaluation here (kitti, nuscenes)");
+    throw nova::Error("dataset format '" + format_name + "' has no pooled evaluation here (kitti, nuscenes)");
   auto format = nova::make_dataset_format(format_name);
   const std::vector<std::string> scorers = nova::split_name_list(args.get("scorers"), "--scorers");
   for (const auto& s : scorers)
-    if (!nova::scorer_registry().count(s)) throw nova::Error("nova crossval: --scorers: unknown scorer '" + s + "'");
+    if (!nova::scorer_registry().count(s)) throw nova::Error("--scorers: unknown scorer '" + s + "'");
   std::map<std::string, std::string> options;
   if (args.has("model")) options["model"] = args.get("model");
   if (args.has("adapter")) options["adapter"] = args.get("adapter");
-  if (args.has("scorer-opt")) nova::parse_scorer_options(args.get("scorer-opt"), "nova crossval: --scorer-opt", options);
+  if (args.has("scorer-opt")) nova::parse_scorer_options(args.get("scorer-opt"), "--scorer-opt", options);
   nova::DatasetReadOptions ro;
   ro.detector = args.get("detector");
   ro.load_labels = ro.require_labels = true;
@@ -182,9 +182,9 @@ int run_crossval_cmd(int argc, char** argv) {
   const int k = args.get_int("folds");
   const auto folds = nova::assign_folds(names, k);
   const int threads = args.get_int("threads");
-  if (threads < 1 || threads > 256) throw nova::Error("nova crossval: --threads must be in [1, 256]");
+  if (threads < 1 || threads > 256) throw nova::Error("--threads must be in [1, 256]");
   if (args.has("epochs") && (args.get_int("epochs") < 1 || args.get_int("epochs") > 1000))
-    throw nova::Error("nova crossval: --epochs must be in [1, 1000]");
+    throw nova::Error("--epochs must be in [1, 1000]");
   const fs::path out(args.get("out"));
   const bool quiet = args.get_flag("quiet");
 

@@ -104,9 +104,9 @@ TEST(Crossval, BadFoldCountsAreOneLineErrors) {
     }
     return std::string();
   };
-  EXPECT_EQ(error_of(names(10), 11), "crossval: --folds 11 is more than the 10 sequences of the dataset");
-  EXPECT_EQ(error_of(names(10), 1), "crossval: --folds must be >= 2, got 1");
-  EXPECT_EQ(error_of({"a", "b", "a"}, 2), "crossval: sequence 'a' appears twice in the dataset");
+  EXPECT_EQ(error_of(names(10), 11), "--folds 11 is more than the 10 sequences of the dataset");
+  EXPECT_EQ(error_of(names(10), 1), "--folds must be >= 2, got 1");
+  EXPECT_EQ(error_of({"a", "b", "a"}, 2), "sequence 'a' appears twice in the dataset");
 }
 
 TEST(Crossval, AFoldsModelNeverSeesItsHeldOutSequences) {

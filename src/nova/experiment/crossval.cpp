@@ -10,13 +10,13 @@
 namespace nova {
 
 std::vector<std::vector<std::string>> assign_folds(const std::vector<std::string>& names, int k) {
-  if (k < 2) throw Error("crossval: --folds must be >= 2, got " + std::to_string(k));
+  if (k < 2) throw Error("--folds must be >= 2, got " + std::to_string(k));
   if (static_cast<std::size_t>(k) > names.size())
-    throw Error("crossval: --folds " + std::to_string(k) + " is more than the " + std::to_string(names.size()) +
+    throw Error("--folds " + std::to_string(k) + " is more than the " + std::to_string(names.size()) +
                 " sequences of the dataset");
   std::set<std::string> seen;
   for (const auto& n : names)
-    if (!seen.insert(n).second) throw Error("crossval: sequence '" + n + "' appears twice in the dataset");
+    if (!seen.insert(n).second) throw Error("sequence '" + n + "' appears twice in the dataset");
   std::vector<std::vector<std::string>> folds(static_cast<std::size_t>(k));
   for (std::size_t i = 0; i < names.size(); ++i) folds[i % k].push_back(names[i]);
   return folds;

@@ -200,7 +200,9 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
       save_checkpoint(options.out_dir, state, *m, opt);
       if (epoch_end && options.export_model) {
         nlohmann::json summary{{"config", cfg_json}, {"history", state.history},
-                               {"global_step", state.position.global_step}};
+                               {"global_step", state.position.global_step},
+                               // What the prompts showed: inference checks it against its preset.
+                               {"class_split", {{"base", split.base()}, {"novel", split.novel()}}}};
         export_model(options.out_dir, *m, options.method, lc, summary);
       }
     }

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Bad input to the out-of-fold and open-vocabulary paths: each case prints ONE line, exits 2 and
+# writes nothing. More folds than sequences; a model trained with another class split; a model
+# whose geometry frame disagrees with the preset; a simulator preset naming an unknown class.
+# usage: crossval_bad_input.sh <nova> <source-dir> <shared-data-dir>
+set -u
+NOVA=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+"$NOVA" simulate --preset "$SRC/configs/sim/kitti_demo.yaml" --format kitti --scenes 3 --out "$T/kitti" --quiet || { echo "simulate failed"; exit 1; }
+"$NOVA" simulate --preset "$SRC/configs/sim/nuscenes.yaml" --format nuscenes --scenes 1 --out "$T/nus" --quiet || { echo "simulate failed"; exit 1; }
+
+check() {  # check <name> <expected-substring> <command...>; output goes to $T/out_<name>
+  local name=$1 expect=$2
+  shift 2
+  local err rc lines
+  err=$("$@" 2>&1 >/dev/null)
+  rc=$?
+  lines=$(printf '%s\n' "$err" | grep -c .)
+  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($err)"; fail=1; return; fi
+  if [ "$lines" -ne 1 ]; then echo "FAIL $name: expected one line of error, got $lines: $err"; fail=1; return; fi
+  if ! printf '%s' "$err" | grep -qF -- "$expect"; then echo "FAIL $name: error '$err' lacks '$expect'"; fail=1; return; fi
+  if [ -e "$T/out_$name" ]; then echo "FAIL $name: output left in $T/out_$name"; fail=1; return; fi
+  echo "ok   $name: $err"
+}
+
+check too_many_folds "--folds 4 is more than the 3 sequences" \
+  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 4 --scorers kinematic --out "$T/out_too_many_folds"
+check unknown_scorer "unknown scorer 'oracel'" \
+  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorers kinematic,oracel --out "$T/out_unknown_scorer"
+check model_split "was trained with Base [car, cyclist] / Novel [pedestrian], but $SRC/configs/nuscenes.yaml has Base" \
+  "$NOVA" track --config "$SRC/configs/nuscenes.yaml" --data "$T/nus" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_model_split"
+sed 's/geometry_frame: absolute/geometry_frame: track_relative/' "$SRC/configs/kitti.yaml" > "$T/relative.yaml"
+sed -i "s#model: models/nova-tiny-kitti#model: $SRC/models/nova-tiny-kitti#" "$T/relative.yaml"
+check model_frame "uses the absolute geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
+  "$NOVA" track --config "$T/relative.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --out "$T/out_model_frame"
+sed 's/fp_classes: {car: 3, pedestrian: 2, truck: 1, bicycle: 1}/fp_classes: {car: 3, pedestrain: 2, truck: 1, bicycle: 1}/' \
+  "$SRC/configs/sim/nuscenes.yaml" > "$T/sim_bad.yaml"
+check sim_unknown_class "detector.fp_classes.pedestrain: not a class of sim.classes" \
+  "$NOVA" simulate --preset "$T/sim_bad.yaml" --format nuscenes --out "$T/out_sim_unknown_class" --quiet
+exit $fail
