@@ -1,4 +1,4 @@
-# KITTI tracking preset (DESIGN.md §1.1, §1.5). Classes follow the KITTI tracking benchmark;
+# KITTI tracking preset (docs/design.md §1.1, §1.5). Classes follow the KITTI tracking benchmark;
 # the Base/Novel split is the NOVA paper's.
 dataset: kitti
 classes: [car, pedestrian, cyclist]
@@ -6,7 +6,7 @@ aliases: {van: car, truck: car, tram: car, person_sitting: pedestrian}
 base: [car, cyclist]
 novel: [pedestrian]
 
-# Tracker loop (DESIGN.md §1.5), the NOVA release's KITTI settings. Keys: src/nova/track/tracker_config.hpp.
+# Tracker loop (docs/design.md §1.5), the NOVA release's KITTI settings. Keys: src/nova/track/tracker_config.hpp.
 tracker:
   history: 3
   class_gate: false          # the release matches across labels (hybrid prompting shows Unknown)
@@ -74,7 +74,7 @@ kinematic:
       cyclist: {min_hits: 3, max_age: 3, assignment: hungarian, emit_lost: false, score: mean, hit_bonus: 1.0,
                 hit_cap: 10}
 
-# Language-model scorer (DESIGN.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
+# Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
   model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
@@ -97,7 +97,7 @@ lm:
   # vetoes; not chosen: at veto 0.1 it falls off the car cliff on the train sequences).
   kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}
 
-# Training (DESIGN.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
+# Training (docs/design.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
 # are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from
 # scratch on the shared train split with the dev sequences held out for validation.
 train:
@@ -119,7 +119,7 @@ train:
             vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
             max_samples_per_epoch: 7200}   # ~11 min on the shared 2-core machine
 
-# Evaluation, AB3DMOT's KITTI protocol (DESIGN.md §1.6). Keys: apps/nova/eval_kitti.cpp;
+# Evaluation, AB3DMOT's KITTI protocol (docs/design.md §1.6). Keys: apps/nova/eval_kitti.cpp;
 # `nova eval --iou` overrides iou_threshold.
 eval:
   iou_threshold: 0.25        # 3D IoU a match needs, all classes

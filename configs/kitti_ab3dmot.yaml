@@ -1,5 +1,5 @@
 # KITTI preset with the kinematic tracker set exactly as AB3DMOT's KITTI / PointRCNN release
-# (DESIGN.md Appendix A; AB3DMOT_libs/model.py get_param, configs/KITTI.yml): the faithful
+# (docs/design.md Appendix A; AB3DMOT_libs/model.py get_param, configs/KITTI.yml): the faithful
 # baseline that configs/kitti.yaml's tuned `kinematic:` section is measured against.
 #   nova track --config configs/kitti_ab3dmot.yaml --data DIR --out OUT --scorer kinematic
 # Dataset keys are identical to configs/kitti.yaml.

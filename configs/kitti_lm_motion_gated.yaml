@@ -1,7 +1,7 @@
 # KITTI tracking preset with the LM's "motion-gated" association (ours): the LM alone decides inside
 # per-class constant-velocity distance gates (lm.tracker: below). configs/kitti.yaml has the
 # default LM setting (the LM vetoing the kinematic scorer), configs/kitti_nova_release.yaml the
-# faithful one. DESIGN.md §1.1, §1.5. Classes follow the KITTI tracking benchmark;
+# faithful one. docs/design.md §1.1, §1.5. Classes follow the KITTI tracking benchmark;
 # the Base/Novel split is the NOVA paper's.
 dataset: kitti
 classes: [car, pedestrian, cyclist]
@@ -9,7 +9,7 @@ aliases: {van: car, truck: car, tram: car, person_sitting: pedestrian}
 base: [car, cyclist]
 novel: [pedestrian]
 
-# Tracker loop (DESIGN.md §1.5), the NOVA release's KITTI settings. Keys: src/nova/track/tracker_config.hpp.
+# Tracker loop (docs/design.md §1.5), the NOVA release's KITTI settings. Keys: src/nova/track/tracker_config.hpp.
 tracker:
   history: 3
   class_gate: false          # the release matches across labels (hybrid prompting shows Unknown)
@@ -70,7 +70,7 @@ kinematic:
       cyclist: {min_hits: 3, max_age: 3, assignment: hungarian, emit_lost: false, score: mean, hit_bonus: 1.0,
                 hit_cap: 10}
 
-# Language-model scorer (DESIGN.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
+# Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
   model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
@@ -84,7 +84,7 @@ lm:
   # "Motion-gated" association (ours, on top of the release's `tracker:` above; the faithful run is
   # configs/kitti_nova_release.yaml, which leaves this block out). p_yes is scored only for
   # same-class pairs within a per-class gate around the track's constant-velocity prediction, the
-  # cost keeps DESIGN.md §1.5's form (1 - p_yes) + w·distance, and the lifecycle is the tuned
+  # cost keeps docs/design.md §1.5's form (1 - p_yes) + w·distance, and the lifecycle is the tuned
   # kinematic one. Chosen on the train sequences only (docs/lm_tracking.md); 10-30x fewer pairs.
   tracker:
     class_gate: true
@@ -103,7 +103,7 @@ lm:
                    hit_cap: 6}
       cyclist: {gate: 3, min_hits: 3, max_age: 3, emit_lost: false, score: mean, hit_bonus: 1.0, hit_cap: 10}
 
-# Training (DESIGN.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
+# Training (docs/design.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
 # are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from
 # scratch on the shared train split with the dev sequences held out for validation.
 train:
@@ -125,7 +125,7 @@ train:
             vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
             max_samples_per_epoch: 7200}   # ~11 min on the shared 2-core machine
 
-# Evaluation, AB3DMOT's KITTI protocol (DESIGN.md §1.6). Keys: apps/nova/eval_kitti.cpp;
+# Evaluation, AB3DMOT's KITTI protocol (docs/design.md §1.6). Keys: apps/nova/eval_kitti.cpp;
 # `nova eval --iou` overrides iou_threshold.
 eval:
   iou_threshold: 0.25        # 3D IoU a match needs, all classes

@@ -1,4 +1,4 @@
-# nuScenes tracking preset (DESIGN.md §1.1). Classes are the devkit's 7 tracking classes; the
+# nuScenes tracking preset (docs/design.md §1.1). Classes are the devkit's 7 tracking classes; the
 # Base/Novel split is the NOVA paper's. The paper uses no aliases for nuScenes.
 dataset: nuscenes
 classes: [car, truck, bus, trailer, pedestrian, motorcycle, bicycle]
@@ -6,7 +6,7 @@ aliases: {}
 base: [car, trailer, pedestrian, bicycle]
 novel: [truck, bus, motorcycle]
 
-# Tracker loop (DESIGN.md §1.5), the NOVA release's nuScenes settings. Keys: src/nova/track/tracker_config.hpp.
+# Tracker loop (docs/design.md §1.5), the NOVA release's nuScenes settings. Keys: src/nova/track/tracker_config.hpp.
 tracker:
   history: 3
   class_gate: false
@@ -30,7 +30,7 @@ tracker:
     pedestrian: {gate: 3.0}
     bicycle: {gate: 3.0}
 
-# Language-model scorer (DESIGN.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
+# Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
   model: models/nova-tiny-nuscenes-sim  # bundled open-vocabulary model (simulated scenes); --model overrides

@@ -1,4 +1,4 @@
-# V2X-Seq-SPD vehicle-side preset (DESIGN.md §1.1). Classes: the dataset's tracked classes
+# V2X-Seq-SPD vehicle-side preset (docs/design.md §1.1). Classes: the dataset's tracked classes
 # (TrafficCone has no tracking annotation; Barrowlist is left outside both lists); the
 # Base/Novel split is the NOVA paper's.
 dataset: v2x
@@ -7,7 +7,7 @@ aliases: {person_sitting: pedestrian}
 base: [car, van, pedestrian, motorcyclist]
 novel: [bus, truck, cyclist, tricyclist]
 
-# Tracker loop (DESIGN.md §1.5), the NOVA release's V2X-Seq-SPD settings. Keys: src/nova/track/tracker_config.hpp.
+# Tracker loop (docs/design.md §1.5), the NOVA release's V2X-Seq-SPD settings. Keys: src/nova/track/tracker_config.hpp.
 tracker:
   history: 3
   class_gate: false

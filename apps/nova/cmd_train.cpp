@@ -1,4 +1,4 @@
-// `nova train`: trains the NOVA association model on a labelled dataset (DESIGN.md §1.4).
+// `nova train`: trains the NOVA association model on a labelled dataset (docs/design.md §1.4).
 // Without --init it builds the small model from scratch (train.scratch shape, all weights train);
 // with --init HF_DIR it fine-tunes that model with LoRA (base frozen) — or fully with --method full.
 // Data parallel: launch N copies with RANK / WORLD_SIZE / MASTER_ADDR / MASTER_PORT set.

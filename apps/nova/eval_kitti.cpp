@@ -57,7 +57,7 @@ void emit_report(const nova::EvalReport& rep, const nova::cli::Args& args) {
   for (const auto& p : nova::write_report_files(rep, files)) std::fprintf(stderr, "nova eval: wrote %s\n", p.c_str());
 }
 
-// The preset's optional `eval:` section (DESIGN.md §3: unknown keys are errors).
+// The preset's optional `eval:` section (docs/design.md §3: unknown keys are errors).
 void read_kitti_eval_section(const nova::DatasetPreset& preset, nova::KittiEvalOptions& opt) {
   const YAML::Node sec = preset.section("eval");
   if (!sec || sec.IsNull()) return;

@@ -1,6 +1,6 @@
 // Registers the language-model scorer "lm" for `nova track --scorer lm --model DIR [--adapter DIR]`
 // (and the benchmarks): loads the model, merges the adapter, and takes the preset's `tracker:`
-// section with `lm.tracker:` on top (DESIGN.md §1.5 — gating, cost and thresholds stay with the
+// section with `lm.tracker:` on top (docs/design.md §1.5 — gating, cost and thresholds stay with the
 // tracker). With `lm.kinematic_prior:` the LM refines the kinematic scorer instead
 // (assoc/prior_fused_scorer.hpp) and the tracker settings are the kinematic scorer's, with
 // `lm.tracker:` on top. Compiled into the binary so static registration survives.

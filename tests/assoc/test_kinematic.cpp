@@ -283,7 +283,7 @@ classes:
 }
 
 TEST(ScorerRegistry, Ab3dmotPresetHoldsAb3dmotsKittiSettings) {
-  // DESIGN.md Appendix A: Car Hungarian GIoU ≥ −0.2, min_hits 3, max_age 2; Pedestrian greedy
+  // docs/design.md Appendix A: Car Hungarian GIoU ≥ −0.2, min_hits 3, max_age 2; Pedestrian greedy
   // GIoU ≥ −0.4, 1, 4; Cyclist Hungarian distance ≤ 2 m, 3, 4 (our max_age = AB3DMOT's − 1).
   const DatasetPreset preset = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_ab3dmot.yaml");
   const DatasetPreset kitti = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti.yaml");

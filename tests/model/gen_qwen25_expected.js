@@ -19,7 +19,7 @@ const tok = TokenizerLoader.fromPreTrained({ tokenizerJSON, tokenizerConfig });
 const cases = [];
 const add = (group, text) => cases.push({ group, text });
 
-// NOVA prompt template (DESIGN.md §1.2) and its variants.
+// NOVA prompt template (docs/design.md §1.2) and its variants.
 const line = (role, cls, frame) => `<box> Role:${role} Class:${cls} Frame:${frame}`;
 const prompt = (hist, cand) => ['Task: 3D Association.', 'History:', ...(hist.length ? hist : ['(none)']), 'Candidate:', cand, 'Question: Is this the same object?', 'Answer:'].join('\n');
 add('prompt', prompt([line('history_0', 'car', 3), line('history_1', 'car', 4), line('history_2', 'car', 5)], line('candidate', 'Unknown', 6)));
@@ -30,7 +30,7 @@ add('prompt', prompt([line('history_0', 'car', 3)], line('candidate', 'car', 4))
 // Text-geometry ablation: numbers written into the prompt instead of <box>.
 add('prompt', 'x=12.34 y=-5.60 z=-0.87 l=3.90 w=1.60 h=1.52 yaw=-1.571 score=0.93 Role:candidate Class:car Frame:6');
 
-// Every class name of the presets (DESIGN.md §1.1) + open-vocabulary labels, bare, spaced and in a Class: field.
+// Every class name of the presets (docs/design.md §1.1) + open-vocabulary labels, bare, spaced and in a Class: field.
 const classes = ['car', 'trailer', 'pedestrian', 'bicycle', 'truck', 'bus', 'motorcycle', 'van', 'motorcyclist', 'cyclist',
   'tricyclist', 'person_sitting', 'tram', 'Unknown', 'stroller', 'SUV', 'forklift', 'construction_vehicle', 'traffic_cone', 'barrier'];
 for (const c of classes) { add('class', c); add('class', ' ' + c); add('class', 'Class:' + c); }

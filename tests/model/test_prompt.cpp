@@ -1,4 +1,4 @@
-// The NOVA prompt serializer against DESIGN.md §1.2's template, hybrid prompting, `(none)`, the
+// The NOVA prompt serializer against docs/design.md §1.2's template, hybrid prompting, `(none)`, the
 // last-L rule, the geometry features of §1.3 and the text-geometry ablation.
 #include <gtest/gtest.h>
 

@@ -15,7 +15,7 @@ using nova::Tokenizer;
 
 namespace {
 
-// NOVA prompts (DESIGN.md §1.2) with varied classes, frames and answers — the corpus the bundled
+// NOVA prompts (docs/design.md §1.2) with varied classes, frames and answers — the corpus the bundled
 // model's vocabulary is trained on, built here without the prompt serializer.
 std::vector<std::string> prompt_corpus(int n, unsigned seed) {
   const std::vector<std::string> classes = {"car", "cyclist", "Unknown", "pedestrian", "truck", "van", "bus"};

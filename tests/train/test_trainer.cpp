@@ -152,7 +152,7 @@ TEST(Trainer, LossFallsWhenOverfittingATinySet) {
 }
 
 TEST(Trainer, LoraOnAPretrainedModelFreezesTheBaseAndExportsAPeftAdapter) {
-  // DESIGN.md §1.4: base frozen, LoRA on q/k/v/o; embeddings, LM head, encoder and head train.
+  // docs/design.md §1.4: base frozen, LoRA on q/k/v/o; embeddings, LM head, encoder and head train.
   TrainConfig c = tiny_config();
   c.lora_r = 4;
   c.lora_alpha = 8;

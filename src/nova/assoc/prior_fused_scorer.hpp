@@ -1,5 +1,5 @@
 #pragma once
-// PriorFusedScorer — a second scorer refining a prior one (ours, on top of DESIGN.md §1.5).
+// PriorFusedScorer — a second scorer refining a prior one (ours, on top of docs/design.md §1.5).
 //
 // The prior (the kinematic AB3DMOT scorer) owns everything about motion: it predicts each track,
 // is updated on matches, reports the boxes and states the per-class match thresholds, so with

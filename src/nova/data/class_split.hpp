@@ -1,6 +1,6 @@
 #pragma once
 // Class names of a dataset preset: canonicalisation, aliases and the Base/Novel split that
-// hybrid prompting and Base/Novel reporting use (DESIGN.md §1.1–1.2).
+// hybrid prompting and Base/Novel reporting use (docs/design.md §1.1–1.2).
 #include <map>
 #include <set>
 #include <string>

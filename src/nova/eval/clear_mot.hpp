@@ -1,5 +1,5 @@
 #pragma once
-// The AB3DMOT-style CLEAR-MOT protocol core (DESIGN.md §1.6, Appendix A), independent of how
+// The AB3DMOT-style CLEAR-MOT protocol core (docs/design.md §1.6, Appendix A), independent of how
 // boxes are stored: the caller supplies per frame the ground truth, the predictions, their
 // pairwise 3D IoU and the protocol's ignore decisions. The KITTI protocol fills it from
 // camera-frame files with the image-based ignore rules; the V2X-Seq-SPD protocol from LiDAR

@@ -1,6 +1,6 @@
 #pragma once
 // HOTA (Higher Order Tracking Accuracy, Luiten et al. 2021) as TrackEval computes it
-// (DESIGN.md §1.6): for each localisation threshold α = 0.05, 0.10, …, 0.95
+// (docs/design.md §1.6): for each localisation threshold α = 0.05, 0.10, …, 0.95
 //   1. a first pass over a sequence accumulates, per (gt id, pred id), the per-frame
 //      "IoU of similarities" sim / (row sum + column sum − sim) → global alignment score
 //      A(g,p) = S(g,p) / (n_g + n_p − S(g,p)) (n_* = frames the id appears in);

@@ -1,5 +1,5 @@
 #pragma once
-// The KITTI tracking protocol as AB3DMOT's scripts/KITTI/evaluate.py runs it (DESIGN.md §1.6,
+// The KITTI tracking protocol as AB3DMOT's scripts/KITTI/evaluate.py runs it (docs/design.md §1.6,
 // Appendix A): per class (car, pedestrian, cyclist) the files' rows are loaded by the
 // reference's lower-case substring rules (car ← car/van/dontcare, pedestrian ←
 // pedestrian/person_sitting/dontcare, cyclist ← cyclist/dontcare), IoU is the camera-frame 3D

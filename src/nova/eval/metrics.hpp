@@ -1,5 +1,5 @@
 #pragma once
-// Result types of the AB3DMOT-style CLEAR-MOT protocol (KITTI and V2X-Seq-SPD, DESIGN.md §1.6,
+// Result types of the AB3DMOT-style CLEAR-MOT protocol (KITTI and V2X-Seq-SPD, docs/design.md §1.6,
 // Appendix A). Ratios are fractions in [0, 1] (MOTA/AMOTA may be negative); counts are integers
 // stored as long.
 #include <string>

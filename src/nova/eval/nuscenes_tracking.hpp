@@ -1,6 +1,6 @@
 #pragma once
 // The nuScenes tracking metrics of nuscenes-devkit (eval/tracking, config tracking_nips_2019;
-// DESIGN.md Appendix B), on tracks that are already filtered and interpolated (see
+// docs/design.md Appendix B), on tracks that are already filtered and interpolated (see
 // nuscenes_protocol.hpp for loading them from a database and a submission).
 //
 // Per class:

@@ -1,5 +1,5 @@
 #pragma once
-// The Geometry Encoder (DESIGN.md §1.3): box features [N, 9] → embeddings [N, d_model] that
+// The Geometry Encoder (docs/design.md §1.3): box features [N, 9] → embeddings [N, d_model] that
 // replace the `<box>` token embeddings. Layers as the release names them (geo_encoder.mlp.*):
 //   mlp.0 Linear(9→1024), mlp.1 LayerNorm(1024), mlp.2 GELU, mlp.3 Linear(1024→1024), mlp.4 GELU,
 //   mlp.5 Linear(1024→d_model).

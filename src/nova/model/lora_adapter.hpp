@@ -3,7 +3,7 @@
 // does: DIR/adapter_config.json (peft_type LORA, r, lora_alpha, lora_dropout, target_modules) and
 // DIR/adapter_model.safetensors with keys
 //   base_model.model.model.layers.N.self_attn.{q,k,v,o}_proj.lora_{A,B}.weight
-// plus, when the embeddings were trained too (DESIGN.md §1.4), base_model.model.model.embed_tokens.weight
+// plus, when the embeddings were trained too (docs/design.md §1.4), base_model.model.model.embed_tokens.weight
 // and base_model.model.lm_head.weight.
 #include <string>
 #include <vector>

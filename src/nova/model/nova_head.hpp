@@ -1,5 +1,5 @@
 #pragma once
-// The NOVA-specific parts around the decoder (DESIGN.md §1.3): the Geometry Encoder and the
+// The NOVA-specific parts around the decoder (docs/design.md §1.3): the Geometry Encoder and the
 // auxiliary quality head, stored together in geo_components.safetensors with the release's key
 // names: geo_encoder.mlp.{0,1,3,5}.{weight,bias}, score_head.{0,2}.{weight,bias}.
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// p_yes for (track history, candidate) pairs with a loaded NovaLm (DESIGN.md §1.2, §2.1).
+// p_yes for (track history, candidate) pairs with a loaded NovaLm (docs/design.md §1.2, §2.1).
 // Two paths that must agree to float tolerance (a test):
 //  * score_one — the reference: one prompt per pair, a plain causal forward, full LM head.
 //  * score_batch — the fast path: every pair of a call in as few forwards as the token budget

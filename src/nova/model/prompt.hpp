@@ -1,5 +1,5 @@
 #pragma once
-// The NOVA association prompt (DESIGN.md §1.2), torch-free. One prompt per (track, candidate):
+// The NOVA association prompt (docs/design.md §1.2), torch-free. One prompt per (track, candidate):
 //
 //   Task: 3D Association.
 //   History:
@@ -37,7 +37,7 @@ enum class GeometryMode { BoxToken, Text };
 // The frame the Geometry Encoder's position and yaw features are in. A property of a trained
 // model (stored in its geo_components.safetensors metadata), not a free inference switch.
 enum class GeometryFrame {
-  Absolute,       // the release: absolute in the association frame, positions / 10 (DESIGN.md §1.3)
+  Absolute,       // the release: absolute in the association frame, positions / 10 (docs/design.md §1.3)
   TrackRelative,  // ours: relative to the track's newest shown history box (the anchor), in metres,
                   // yaw relative to the anchor's; the network compares offsets instead of having to
                   // subtract two absolute embeddings, which a small model trained briefly does badly
@@ -53,7 +53,7 @@ struct PromptOptions {
   GeometryFrame frame = GeometryFrame::Absolute;
 };
 
-// Geometry Encoder input of one box (DESIGN.md §1.3), in this order:
+// Geometry Encoder input of one box (docs/design.md §1.3), in this order:
 // [x/10, y/10, z/10, l, w, h, l·w·h, yaw, score] — metres, radians, detector score.
 std::array<float, kBoxFeatures> box_features(const Detection& d);
 // The same in `frame`: for TrackRelative and a non-null anchor,

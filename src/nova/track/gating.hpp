@@ -1,5 +1,5 @@
 #pragma once
-// Gating (DESIGN.md §1.5 step 1): which (track, detection) pairs may be scored at all.
+// Gating (docs/design.md §1.5 step 1): which (track, detection) pairs may be scored at all.
 // A pair survives when (class gate off, or the labels are equal) and the 3D centre distance
 // between the track's predicted box and the detection is within the track class's gate.
 // Detections with a non-finite or degenerate box never survive (gate failures are data).

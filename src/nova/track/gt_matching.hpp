@@ -1,5 +1,5 @@
 #pragma once
-// GT identity of detections — the training labels (DESIGN.md §1.4, our rule — the release leaves
+// GT identity of detections — the training labels (docs/design.md §1.4, our rule — the release leaves
 // it out) and the oracle scorer's input (assoc/oracle_scorer.hpp): per frame and class,
 // detections are tied to ground-truth boxes by a Hungarian matching (3D IoU >= 0.25, or BEV
 // centre distance <= 2 m for nuScenes-style presets); a matched detection inherits the GT track

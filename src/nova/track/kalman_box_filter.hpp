@@ -1,5 +1,5 @@
 #pragma once
-// Constant-velocity Kalman filter on a 3D box, AB3DMOT's motion model (DESIGN.md Appendix A):
+// Constant-velocity Kalman filter on a 3D box, AB3DMOT's motion model (docs/design.md Appendix A):
 //   state x = [x, y, z, yaw, l, w, h, vx, vy, vz]   (m, rad, m/frame), dt = 1 frame
 //   measurement z = [x, y, z, yaw, l, w, h]
 //   F: position += velocity; H: the first 7 state entries.

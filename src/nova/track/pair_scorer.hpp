@@ -1,5 +1,5 @@
 #pragma once
-// PairScorer — the seam of the whole system (DESIGN.md §2): given the live tracks and the frame's
+// PairScorer — the seam of the whole system (docs/design.md §2): given the live tracks and the frame's
 // detections, return p_yes ∈ [0, 1] for every gated (track, detection) pair, plus which cells were
 // evaluated. The kinematic scorer (assoc/kinematic_scorer.hpp) and the language-model scorer
 // (assoc/lm/) implement it; the tracker, the benchmarks and the ablations treat them alike.
@@ -26,7 +26,7 @@
 //
 // What a scorer sees of a track: Track::history = the last L matched Detections, oldest first,
 // each with frame index, canonical label, score and box (association frame) — exactly the input
-// of the NOVA prompt (DESIGN.md §1.2). Candidates are full Detections of the current frame.
+// of the NOVA prompt (docs/design.md §1.2). Candidates are full Detections of the current frame.
 //
 // Errors: score() may throw on an internal failure; the tracker catches it, counts it in
 // FrameStats, and treats that frame's pairs as unmatched (one frame never throws).

@@ -1,5 +1,5 @@
 #pragma once
-// Track — one tracked object as the tracker loop (DESIGN.md §1.5) keeps it: identity, the last L
+// Track — one tracked object as the tracker loop (docs/design.md §1.5) keeps it: identity, the last L
 // observations, the counters of the lifecycle, and the box the scorer predicted for this frame.
 #include <cstddef>
 #include <string>
@@ -27,7 +27,7 @@ struct Track {
   std::vector<std::pair<std::string, int>> label_votes;
   TrackState state = TrackState::Tentative;
   // The last L matched detections, oldest first (frame index, label and score included).
-  // This is exactly what the language-model prompt serialises (DESIGN.md §1.2).
+  // This is exactly what the language-model prompt serialises (docs/design.md §1.2).
   std::vector<Detection> history;
   Detection last;                  // the last matched detection (== history.back())
   Box3D predicted;                 // box used for gating and the distance cost this frame; the

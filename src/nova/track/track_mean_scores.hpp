@@ -2,7 +2,7 @@
 // Track-mean output scores (ours; `tracker.output_score: track_mean`).
 //
 // The KITTI / AB3DMOT protocol ranks whole tracks: it replaces every box's score by its track's
-// mean before sweeping thresholds (DESIGN.md §1.6). The reference re-averages those means on every
+// mean before sweeping thresholds (docs/design.md §1.6). The reference re-averages those means on every
 // threshold pass, in plain float summation (Python <= 3.11), so a mean can drift down by an ulp or
 // more and drop its own track at the threshold taken from it. Tracker outputs that rank tracks
 // identically then score differently: on the shared train sequences, scaling every kinematic score

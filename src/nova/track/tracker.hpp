@@ -1,5 +1,5 @@
 #pragma once
-// Tracker — the online frame loop of DESIGN.md §1.5 behind the PairScorer seam:
+// Tracker — the online frame loop of docs/design.md §1.5 behind the PairScorer seam:
 //   filter detections (per-class detection threshold) → motion prediction (none / CV Kalman)
 //   → scorer.predict → gate → scorer.score
 //   → cost (1 − p) + w·distance with the feasibility rule → Hungarian / greedy per class

@@ -1,6 +1,6 @@
 #pragma once
 // TrackerConfig — the lifecycle, gating and association settings of the tracker loop, parsed from a
-// preset's `tracker:` section (DESIGN.md §1.5). Every key is optional; unknown keys are errors.
+// preset's `tracker:` section (docs/design.md §1.5). Every key is optional; unknown keys are errors.
 //
 //   tracker:
 //     history: 3                 # L, observations kept per track

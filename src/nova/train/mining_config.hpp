@@ -1,5 +1,5 @@
 #pragma once
-// What the sample miner draws (DESIGN.md §1.4) and how detections get their training labels.
+// What the sample miner draws (docs/design.md §1.4) and how detections get their training labels.
 // Parsed from the preset's `train:` section (train_config.hpp); defaults are the release's.
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The training forward of a batch of pairs (DESIGN.md §1.2–1.4): each pair's prompt is tokenized,
+// The training forward of a batch of pairs (docs/design.md §1.2–1.4): each pair's prompt is tokenized,
 // right-padded to the batch's longest, `<box>` embeddings replaced by the Geometry Encoder's
 // output, run through the decoder with a causal + padding mask, and scored at its last prompt
 // token. Loss = CE over the full vocabulary against " Yes"/" No" + quality_weight · MSE of the

@@ -1,5 +1,5 @@
 #pragma once
-// SampleMiner — the paper's training pairs (DESIGN.md §1.4), streamed.
+// SampleMiner — the paper's training pairs (docs/design.md §1.4), streamed.
 // An *anchor* is (sequence, track, frame t) where the track has a box at t and at least one
 // earlier observation no more than max_history_gap frames back. Each epoch visits every anchor
 // once in a seeded shuffled order; the anchor at position p of epoch e yields one sample whose

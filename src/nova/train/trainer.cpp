@@ -34,7 +34,7 @@ model::LoraConfig lora_config(const TrainConfig& c, const std::string& init_dir)
   lc.settings.r = c.lora_r;
   lc.settings.alpha = c.lora_alpha;
   lc.settings.dropout = c.lora_dropout;
-  lc.save_embeddings = true;  // embeddings and LM head train with the adapters (DESIGN.md §1.4)
+  lc.save_embeddings = true;  // embeddings and LM head train with the adapters (docs/design.md §1.4)
   lc.base_model_name_or_path = init_dir;
   return lc;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The NOVA trainer (DESIGN.md §1.4): mines pairs from labelled sequences, optimises
+// The NOVA trainer (docs/design.md §1.4): mines pairs from labelled sequences, optimises
 // CE(" Yes"/" No") + w·MSE(quality) with AdamW (parameter groups, warm-up + cosine, gradient
 // accumulation, clipping), validates each epoch (pair accuracy, ROC-AUC), checkpoints
 // atomically (every epoch, optionally every N steps) and exports a Hugging Face model directory.

@@ -1,5 +1,5 @@
 #pragma once
-// The `lm:` section of a dataset preset — settings of the language-model scorer (DESIGN.md
+// The `lm:` section of a dataset preset — settings of the language-model scorer (docs/design.md
 // §1.2, §2.1). Every key is optional; unknown keys are errors. The tracker settings the scorer
 // runs with are the preset's `tracker:` section with `lm.tracker:` on top.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// LmScorer — the NOVA language-model PairScorer for the tracker (DESIGN.md §1.5 steps 1–2):
+// LmScorer — the NOVA language-model PairScorer for the tracker (docs/design.md §1.5 steps 1–2):
 // the tracker gates first; every gated (track, detection) cell of the frame goes into one
 // NovaPairScorer::score_batch call (the fast path: one history row per track, shared header),
 // and p_yes fills the cell. Cost and the yes-threshold rule stay with the tracker.
