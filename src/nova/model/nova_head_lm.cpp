@@ -42,12 +42,12 @@ std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, NovaHead head, s
 }
 
 std::shared_ptr<NovaLm> NovaLm::load(const std::string& model_dir, const std::string& adapter_dir,
-                                     bool allow_missing_geo, bool keep_adapter_unmerged) {
+                                     bool allow_missing_geo) {
   if (!fs::is_directory(model_dir)) throw Error(model_dir + ": not a model directory");
   auto lm = load_qwen2(model_dir);
   if (!adapter_dir.empty()) {
     load_lora_adapter(lm, adapter_dir);
-    if (!keep_adapter_unmerged) merge_lora(lm);
+    merge_lora(lm);
   }
   NovaHead head(lm->config.hidden_size);
   // A trained adapter carries its own encoder/head next to it; otherwise the model directory's.

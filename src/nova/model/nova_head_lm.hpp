@@ -18,11 +18,11 @@ struct NovaLm {
   std::shared_ptr<Tokenizer> tokenizer;
   int box_id = -1, yes_id = -1, no_id = -1;  // `<box>`, ` Yes`, ` No`
 
-  // Loads DIR (+ adapter DIR, merged unless keep_adapter_unmerged). Without
+  // Loads DIR (+ adapter DIR, merged into the weights). Without
   // geo_components.safetensors the head is freshly initialised with `seed` only when
   // allow_missing_geo is set; otherwise that is an error.
   static std::shared_ptr<NovaLm> load(const std::string& model_dir, const std::string& adapter_dir = "",
-                                      bool allow_missing_geo = false, bool keep_adapter_unmerged = false);
+                                      bool allow_missing_geo = false);
   // Builds from parts (tests, `nova model init`): resolves the special ids and checks them.
   static std::shared_ptr<NovaLm> from_parts(Qwen2ForCausalLM lm, NovaHead head, std::shared_ptr<Tokenizer> tok,
                                             const std::string& where);

@@ -35,7 +35,6 @@ struct Track {
   int hits = 0;                    // matched detections in total, the birth detection included
   int misses = 0;                  // frames since the last match (AB3DMOT's time_since_update)
   int age = 0;                     // frames since birth
-  int birth_frame = 0;
   double score_sum = 0;            // Σ scores of all matched detections (birth included)
   bool score_confirmed = false;    // a matched detection reached the class's confirm_score
   std::size_t slot = 0;            // scorer-private per-track storage index (set by the tracker,

@@ -85,7 +85,6 @@ void Tracker::new_track(const Detection& det) {
   t.last = det;
   t.predicted = det.box;
   t.hits = 1;
-  t.birth_frame = det.frame;
   t.score_sum = det.score;
   t.score_confirmed = confirms_by_score(config_.for_class(det.label), det);
   if (!free_slots_.empty()) {

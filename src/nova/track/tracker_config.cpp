@@ -163,12 +163,6 @@ std::string TrackerConfig::group_of(const std::string& label) const {
   return label;
 }
 
-int TrackerConfig::max_max_age() const {
-  int m = defaults.max_age;
-  for (const auto& [_, c] : classes) m = std::max(m, c.max_age);
-  return m;
-}
-
 void apply_tracker_config(const YAML::Node& node, const std::string& path, const std::string& where,
                           TrackerConfig& config) {
   if (!node || node.IsNull()) return;

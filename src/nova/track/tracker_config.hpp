@@ -119,8 +119,6 @@ struct TrackerConfig {
   bool may_match(const std::string& track_label, const std::string& det_label) const {
     return !class_gate || track_label == det_label || (!class_groups.empty() && group_of(track_label) == group_of(det_label));
   }
-  // The largest max_age over all classes (for bookkeeping).
-  int max_max_age() const;
 };
 
 // Applies the keys of a `tracker:`-shaped node on top of `config` (so a scorer's section can

@@ -1,0 +1,192 @@
+// `nova bench train`: training throughput of the bundled model's shape (the preset's train.scratch
+// architecture and batch) on a labelled dataset. Runs the trainer for a fixed number of optimiser
+// steps, --repeats times, from the same seeded scratch model, and prints pairs/s (min / median /
+// max), the FLOPs of one training pair (forward + backward ≈ 3 × forward, counted from the shapes
+// and the mean prompt length), the GFLOP/s reached, and its share of the matmul peak measured in
+// the same run at the same GEMM shapes (torch::mm of [rows, in] × [in, out] for every linear layer
+// of the step, weighted by its FLOPs).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "cli.hpp"
+#include "nova/core/error.hpp"
+#include "nova/data/dataset_format.hpp"
+#include "nova/data/preset.hpp"
+#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/prompt.hpp"
+#include "nova/model/tokenizer.hpp"
+#include "nova/train/sample_miner.hpp"
+#include "nova/train/scratch_model.hpp"
+#include "nova/train/train_config.hpp"
+#include "nova/train/trainer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// One GEMM shape of the training step: rows × in times in × out, and how many times per pair.
+struct Gemm {
+  const char* what;
+  int64_t rows, in, out;
+  double per_pair;  // FLOPs of this shape in one pair's forward = per_pair · 2 · in · out
+};
+
+// Best GFLOP/s of torch::mm at [rows, in] × [in, out] (f32, after a warm-up).
+double gemm_gflops(const Gemm& g, int repeats) {
+  torch::NoGradGuard ng;
+  auto a = torch::randn({g.rows, g.in}), b = torch::randn({g.in, g.out});
+  torch::mm(a, b);
+  double best = 0;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    int n = 0;
+    double s = 0;
+    do {  // at least 20 ms per measurement: small shapes are µs each
+      auto c = torch::mm(a, b);
+      ++n;
+      s = seconds_since(t0);
+    } while (s < 0.05);
+    best = std::max(best, 2.0 * g.rows * g.in * g.out * n / s / 1e9);
+  }
+  return best;
+}
+
+int run_bench_train(int argc, char** argv) {
+  nova::cli::Args args("bench train",
+                       "Training throughput of the preset's scratch model shape: pairs/s over --repeats runs of\n"
+                       "--steps optimiser steps each, GFLOP/s, and the share of the matmul peak measured in this\n"
+                       "run at the step's GEMM shapes.");
+  args.option("config", "YAML", "preset with a train: section", "configs/kitti.yaml")
+      .option("data", "DIR", "labelled dataset folder", std::nullopt, true)
+      .option("detector", "NAME", "detector (default: train.detector)")
+      .option("steps", "N", "optimiser steps per run", "40")
+      .option("repeats", "N", "runs (min / median / max reported)", "3")
+      .option("threads", "N", "torch threads", "1");
+  if (!args.parse(argc, argv)) return 0;
+  const int steps = args.get_int("steps"), repeats = args.get_int("repeats"), threads = args.get_int("threads");
+  if (steps < 1 || steps > 100000) throw nova::Error("--steps must be in [1, 100000]");
+  if (repeats < 1 || repeats > 100) throw nova::Error("--repeats must be in [1, 100]");
+  if (threads < 1 || threads > 256) throw nova::Error("--threads must be in [1, 256]");
+
+  const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
+  nova::train::TrainConfig config = nova::train::parse_train_config(preset);
+  if (args.has("detector")) config.detector = args.get("detector");
+  config.val_sequences.clear();
+  config.mining.ratio_on_policy = 0;  // the mined pairs only: the step is the same either way
+  auto format = nova::make_dataset_format(preset.dataset);
+  nova::DatasetReadOptions ro;
+  ro.detector = config.detector;
+  ro.load_labels = ro.require_labels = true;
+  std::vector<nova::Sequence> sequences = format->read(args.get("data"), preset, ro);
+  torch::set_num_threads(threads);
+
+  const fs::path work = fs::temp_directory_path() / ("nova-bench-train-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{work};
+  const std::string init = (work / "init").string();
+  nova::train::write_scratch_model(init, config.scratch_arch, preset.split, config.mining.seed);
+
+  // Mean prompt length of the mined pairs (tokens), for the FLOP count.
+  const auto lm = nova::model::NovaLm::load(init);
+  const nova::train::SampleMiner miner(sequences, preset.split, config.mining);
+  nova::model::PromptOptions popt;
+  popt.history_length = config.mining.history_length;
+  popt.hybrid = config.mining.hybrid_prompting;
+  double tokens = 0, boxes = 0;
+  int sampled = 0;
+  {
+    auto stream = miner.stream(0);
+    nova::train::PairSample s;
+    while (sampled < 200 && stream.next(s)) {
+      const std::string text = nova::model::serialize_prompt(s.history, s.candidate, preset.split, popt);
+      tokens += static_cast<double>(lm->tokenizer->encode(text).size()) + 1;  // + the decision token
+      boxes += static_cast<double>(nova::model::shown_history(s.history, popt).size()) + 1;
+      ++sampled;
+    }
+  }
+  if (sampled == 0) throw nova::Error(args.get("data") + ": no training pair could be mined");
+  tokens /= sampled;
+  boxes /= sampled;
+
+  const auto& a = config.scratch_arch;
+  const int64_t d = a.hidden_size, head_dim = a.hidden_size / a.num_heads, kv = head_dim * a.num_kv_heads;
+  const int64_t batch = config.scratch_optim.batch;
+  const int64_t rows = static_cast<int64_t>(batch * tokens), box_rows = static_cast<int64_t>(batch * boxes);
+  const double L = a.num_layers;
+  const std::vector<Gemm> gemms = {
+      {"q/o proj", rows, d, d, 2 * L * tokens},
+      {"k/v proj", rows, d, kv, 2 * L * tokens},
+      {"mlp gate/up", rows, d, a.intermediate_size, 2 * L * tokens},
+      {"mlp down", rows, a.intermediate_size, d, L * tokens},
+      {"encoder 9→1024", box_rows, 9, 1024, boxes},
+      {"encoder 1024→1024", box_rows, 1024, 1024, boxes},
+      {"encoder 1024→d", box_rows, 1024, d, boxes},
+      {"lm head (1 position)", batch, d, lm->lm->config.vocab_size, 1},
+  };
+  double forward_flops = 4.0 * L * tokens * tokens * d;  // attention scores and values (causal: an upper bound)
+  double weighted_time = 0;                              // Σ flops_i / peak_i
+  std::printf("bench train: preset %s, %zu sequences, %d thread(s); model hidden %lld, %d layers, vocab %lld; "
+              "batch %lld; %.1f tokens and %.1f boxes per pair\n",
+              preset.path.c_str(), sequences.size(), threads, static_cast<long long>(d), a.num_layers,
+              static_cast<long long>(lm->lm->config.vocab_size),
+              static_cast<long long>(batch), tokens, boxes);
+  std::printf("GEMM shapes of the step (torch::mm fp32, this run):\n");
+  for (const Gemm& g : gemms) {
+    const double f = g.per_pair * 2.0 * g.in * g.out;
+    const double peak = gemm_gflops(g, 5);
+    forward_flops += f;
+    weighted_time += f / peak;
+    std::printf("  %-22s [%lld x %lld] x [%lld x %lld]  %8.1f GFLOP/s\n", g.what, static_cast<long long>(g.rows),
+                static_cast<long long>(g.in), static_cast<long long>(g.in), static_cast<long long>(g.out), peak);
+  }
+  const double pair_flops = 3.0 * forward_flops;  // forward + backward
+  const double shape_peak = (forward_flops - 4.0 * L * tokens * tokens * d) / weighted_time;
+  std::printf("one training pair: %.3f GFLOP (forward + backward); matmul peak at these shapes: %.1f GFLOP/s\n",
+              pair_flops / 1e9, shape_peak);
+
+  std::vector<double> rates;
+  for (int r = -1; r < repeats; ++r) {  // run −1: warm-up (allocator, thread pool), not counted
+    nova::train::TrainerOptions opt;
+    opt.init_dir = init;
+    opt.init_label = "scratch";
+    opt.out_dir = (work / ("run" + std::to_string(r + 1))).string();
+    opt.method = nova::train::TrainMethod::Full;
+    opt.threads = threads;
+    opt.progress = false;
+    opt.max_steps = r < 0 ? std::min(steps, 5) : steps;
+    opt.export_model = false;
+    const auto t0 = Clock::now();
+    nova::train::train_model(config, preset.split, sequences, {}, opt);
+    const double s = seconds_since(t0);
+    if (r < 0) continue;
+    const double pairs = static_cast<double>(steps) * batch * config.scratch_optim.accumulation;
+    rates.push_back(pairs / s);
+    std::printf("  run %d: %d steps, %.0f pairs in %.2f s: %.1f pairs/s\n", r + 1, steps, pairs, s, pairs / s);
+  }
+  std::sort(rates.begin(), rates.end());
+  const double median = rates[rates.size() / 2];
+  std::printf("pairs/s min %.1f / median %.1f / max %.1f; median %.1f GFLOP/s = %.1f %% of the peak at the step's "
+              "GEMM shapes\n",
+              rates.front(), median, rates.back(), median * pair_flops / 1e9, 100.0 * median * pair_flops / 1e9 / shape_peak);
+  return 0;
+}
+
+}  // namespace
+
+NOVA_SUBCOMMAND("bench", "train", "training pairs/s on the scratch model's shape, vs the matmul peak at its GEMM shapes",
+                run_bench_train);
