@@ -44,4 +44,24 @@ for row in Car Pedestrian Cyclist Base Novel; do
   done
 done
 grep -h "changed" "$OUT/compare/lm.log" | sed 's/^# /[demo] /'
-echo "[demo] results in $OUT/ (eval.json, eval.md; compare/ for the three scorers)"
+
+# The paper's setting: open-vocabulary scenes in nuScenes layout (label flips, Novel classes shown
+# to the LM as Unknown), the bundled open-vocabulary model (configs/nuscenes.yaml's lm.model).
+echo "[demo] open-vocabulary scenes, nuScenes layout (configs/sim/nuscenes.yaml, seed 7): kinematic, lm, oracle (AMOTA / MOTA / IDS / HOTA)"
+"$NOVA" simulate --preset configs/sim/nuscenes.yaml --format nuscenes --out "$OUT/ov/data" --seed 7 --scenes 4 --quiet
+for S in kinematic lm oracle; do
+  "$NOVA" track --config configs/nuscenes.yaml --data "$OUT/ov/data" --detector sim_ov --scorer "$S" --quiet \
+    --out "$OUT/ov/$S" 2> "$OUT/ov/$S.log" || { cat "$OUT/ov/$S.log"; exit 1; }
+  "$NOVA" eval --protocol nuscenes --config configs/nuscenes.yaml --gt "$OUT/ov/data" --version v1.0-trainval \
+    --eval-set all --results "$OUT/ov/$S/tracking_submission.json" > "$OUT/ov/$S.txt" 2> /dev/null
+done
+printf "%-12s %-10s %8s %8s %6s %8s\n" class scorer AMOTA MOTA IDS HOTA
+for row in Base Novel; do
+  for S in kinematic lm oracle; do
+    awk -v row="$row" -v s="$S" '$1 == "class" { for (i = 1; i <= NF; ++i) col[$i] = i }
+      $1 == row { printf "%-12s %-10s %8s %8s %6s %8s\n", row, s, $col["AMOTA"], $col["MOTA"], $col["IDS"], $col["HOTA"] }' \
+      "$OUT/ov/$S.txt"
+  done
+done
+grep -h "changed" "$OUT/ov/lm.log" | sed 's/^# /[demo] /'
+echo "[demo] results in $OUT/ (eval.json, eval.md; compare/ and ov/ for the three scorers)"
