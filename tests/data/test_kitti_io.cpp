@@ -8,6 +8,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
+#include "nova/data/dataset_format.hpp"
 #include "nova/data/kitti_dataset.hpp"
 #include "nova/data/kitti_format.hpp"
 #include "kitti_split_fixture.hpp"
@@ -203,6 +204,28 @@ TEST(KittiDataset, SeqmapNamingMissingFileFails) {
   d.write("detections/pointrcnn/Car/0000.txt", "0,2,1,2,3,4,0.5,1.5,1.6,4,0,1.5,10,0,0\n");
   const std::string msg = expect_error([&] { load_kitti_dataset(d.path().string(), kitti_split()); });
   EXPECT_NE(msg.find("seqmap.txt:2: sequence 0001: missing file"), std::string::npos) << msg;
+}
+
+// A seqmap name becomes OUT/<name>.txt: "../escape" would write next to the output folder.
+TEST(KittiDataset, SeqmapNameThatWouldLeaveTheOutputFolderFails) {
+  TempDir d;
+  d.write("seqmap.txt", "0000 empty 000000 000003\n../escape empty 000000 000002\n");
+  d.write("calib/0000.txt", kCalib);
+  const std::string msg = expect_error([&] { load_kitti_dataset(d.path().string(), kitti_split()); });
+  EXPECT_NE(msg.find("seqmap.txt:2: sequence name '../escape': contains a path separator"), std::string::npos) << msg;
+}
+
+TEST(KittiFormat, ResultNamesThatWouldLeaveTheOutputFolderWriteNothing) {
+  TempDir d;
+  d.write("data/calib/0000.txt", kCalib);
+  SequenceResult good, bad;
+  good.name = "0000";
+  bad.name = "..";
+  auto format = make_dataset_format("kitti");
+  const std::string out = (d.path() / "out").string();
+  const std::string msg = expect_error([&] { format->write_results(out, (d.path() / "data").string(), {good, bad}); });
+  EXPECT_EQ(msg, "results: sequence name '..': not usable as a file name");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(KittiFormat, ResultsRoundTripThroughTheLabelReader) {

@@ -98,4 +98,25 @@ void write_file_atomic(const std::string& path, std::string_view content) {
   }
 }
 
+std::string file_name_problem(std::string_view name) {
+  if (name.empty()) return "empty name";
+  if (name == "." || name == "..") return "not usable as a file name";
+  if (name.size() > 255) return "longer than 255 bytes";
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\') return "contains a path separator";
+    if (u < 0x20 || u == 0x7f) return "contains a control character";
+  }
+  return "";
+}
+
+void require_file_name(std::string_view name, const std::string& what) {
+  if (const std::string p = file_name_problem(name); !p.empty()) {
+    const std::string shown(name.substr(0, 80));
+    std::string printable;
+    for (const char c : shown) printable += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+    throw Error(what + " '" + printable + "': " + p);
+  }
+}
+
 }  // namespace nova

@@ -32,4 +32,11 @@ std::vector<std::string> read_lines(const std::string& path);
 // failure never leaves a half-written file behind.
 void write_file_atomic(const std::string& path, std::string_view content);
 
+// Why `name` (a sequence, scene or frame name read from input) cannot be one path component of a
+// file nova writes — empty, "." or "..", a '/' or '\\', a control byte, longer than 255 bytes —
+// or "" when it can. Names from input never choose where outside --out a file goes.
+std::string file_name_problem(std::string_view name);
+// Throws nova::Error "<what> '<name>': <problem>" when file_name_problem(name) is not empty.
+void require_file_name(std::string_view name, const std::string& what);
+
 }  // namespace nova

@@ -422,8 +422,10 @@ class JsonFormat : public DatasetFormat {
   void write_results(const std::string& out_dir, const std::string& data_dir,
                      const std::vector<SequenceResult>& results) override {
     std::vector<std::pair<std::string, std::string>> files;
-    for (const auto& r : results)
+    for (const auto& r : results) {
+      require_file_name(r.name, "results: sequence name");
       files.emplace_back((fs::path(out_dir) / (r.name + ".json")).string(), format_json_results(r));
+    }
     fs::create_directories(out_dir);
     for (const auto& [p, text] : files) write_file_atomic(p, text);
   }

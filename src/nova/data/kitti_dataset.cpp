@@ -20,6 +20,9 @@ std::vector<SeqmapEntry> read_seqmap(const std::string& path) {
     if (f.size() != 4) throw error_at(path, n + 1, "expected 4 fields, got " + std::to_string(f.size()));
     SeqmapEntry e;
     e.name = std::string(f[0]);
+    // The name becomes OUT/<name>.txt: it must not leave the output folder.
+    if (const std::string p = file_name_problem(e.name); !p.empty())
+      throw error_at(path, n + 1, "sequence name '" + e.name.substr(0, 80) + "': " + p);
     e.start_frame = static_cast<int>(parse_int(f[2], ctx, "start_frame"));
     e.num_frames = static_cast<int>(parse_int(f[3], ctx, "num_frames"));
     if (e.start_frame < 0 || e.num_frames < 0) throw error_at(path, n + 1, "negative frame count");

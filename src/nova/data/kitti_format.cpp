@@ -51,6 +51,7 @@ class KittiFormat : public DatasetFormat {
                      const std::vector<SequenceResult>& results) override {
     // Build every file first so a bad calibration aborts before anything is written.
     std::vector<std::pair<std::string, std::string>> files;
+    for (const auto& res : results) require_file_name(res.name, "results: sequence name");
     for (const auto& res : results) {
       const KittiCalib calib = read_kitti_calib((fs::path(data_dir) / "calib" / (res.name + ".txt")).string());
       files.emplace_back((fs::path(out_dir) / (res.name + ".txt")).string(), format_kitti_results(to_kitti_rows(res, calib)));

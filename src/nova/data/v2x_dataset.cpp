@@ -390,8 +390,10 @@ class V2xFormat : public DatasetFormat {
       if (r.frames.size() > it->second.size())
         throw Error(info_path + ": sequence " + r.name + " has " + std::to_string(it->second.size()) +
                     " frames, results have " + std::to_string(r.frames.size()));
+      require_file_name(r.name, "results: sequence id");
       for (size_t t = 0; t < it->second.size(); ++t) {
         const std::string& fid = it->second[t].frame_id;
+        require_file_name(fid, "results: frame id");
         static const std::vector<TrackedObject> none;
         files.emplace_back((fs::path(out_dir) / r.name / (fid + ".json")).string(),
                            format_v2x_results(t < r.frames.size() ? r.frames[t] : none, fid));
