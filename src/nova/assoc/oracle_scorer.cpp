@@ -4,9 +4,15 @@
 
 namespace nova {
 
-OracleScorer::OracleScorer(std::unique_ptr<PairScorer> motion) : motion_(std::move(motion)) {
-  if (!motion_) throw Error("OracleScorer: needs a scorer for motion and reporting");
+namespace {
+PairScorer& checked(const std::unique_ptr<PairScorer>& p) {
+  if (!p) throw Error("OracleScorer: needs a scorer for motion and reporting");
+  return *p;
 }
+}  // namespace
+
+OracleScorer::OracleScorer(std::unique_ptr<PairScorer> motion)
+    : ForwardingScorer(checked(motion)), motion_(std::move(motion)) {}
 
 void OracleScorer::score(const ScoreRequest& req, PairScores& scores) {
   for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r) {

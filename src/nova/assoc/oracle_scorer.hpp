@@ -9,25 +9,20 @@
 // The caller ties the sequences to ground truth before tracking (ScorerSetup::gt_tie).
 #include <memory>
 
-#include "nova/track/pair_scorer.hpp"
+#include "nova/track/forwarding_scorer.hpp"
 
 namespace nova {
 
-class OracleScorer : public PairScorer {
+class OracleScorer : public ForwardingScorer {
  public:
+  // Owns `motion`, the scorer whose motion, gates, hooks and reported box the oracle keeps.
   explicit OracleScorer(std::unique_ptr<PairScorer> motion);
 
   std::string name() const override { return "oracle"; }
-  void begin_sequence(const std::string& name) override { motion_->begin_sequence(name); }
-  void predict(std::span<Track* const> tracks, int frame) override { motion_->predict(tracks, frame); }
   void score(const ScoreRequest& request, PairScores& scores) override;
-  void on_match(Track& track, const Detection& det) override { motion_->on_match(track, det); }
-  void on_birth(Track& track) override { motion_->on_birth(track); }
-  void on_miss(Track& track) override { motion_->on_miss(track); }
-  void on_remove(const Track& track) override { motion_->on_remove(track); }
-  Box3D report_box(const Track& track) const override { return motion_->report_box(track); }
   // p is 0 or 1, so any threshold inside (0, 1] separates them.
   std::optional<double> yes_threshold(const std::string&) const override { return 0.5; }
+  std::string run_summary() const override { return ""; }
 
  private:
   std::unique_ptr<PairScorer> motion_;

@@ -1,25 +1,16 @@
 #include "nova/train/on_policy_pairs.hpp"
 
 #include "nova/core/iou.hpp"
+#include "nova/track/forwarding_scorer.hpp"
 #include "nova/track/tracker.hpp"
 
 namespace nova::train {
 namespace {
 
-// Forwards every hook to the wrapped scorer; after its score() records the cells it accepts.
-class RecordingScorer : public PairScorer {
+// The wrapped scorer in every hook; after its score() records the cells it accepts.
+class RecordingScorer : public ForwardingScorer {
  public:
-  RecordingScorer(PairScorer& inner, std::vector<PairSample>& out) : inner_(inner), out_(out) {}
-  std::string name() const override { return inner_.name(); }
-  void begin_sequence(const std::string& name) override { inner_.begin_sequence(name); }
-  void predict(std::span<Track* const> tracks, int frame) override { inner_.predict(tracks, frame); }
-  void on_match(Track& t, const Detection& d) override { inner_.on_match(t, d); }
-  void on_birth(Track& t) override { inner_.on_birth(t); }
-  void on_miss(Track& t) override { inner_.on_miss(t); }
-  void on_remove(const Track& t) override { inner_.on_remove(t); }
-  Box3D report_box(const Track& t) const override { return inner_.report_box(t); }
-  std::optional<double> yes_threshold(const std::string& l) const override { return inner_.yes_threshold(l); }
-  bool may_start_track(std::size_t c) const override { return inner_.may_start_track(c); }
+  RecordingScorer(PairScorer& inner, std::vector<PairSample>& out) : ForwardingScorer(inner), out_(out) {}
 
   void set_sequence(std::size_t index, const Sequence* seq) {
     index_ = index;
@@ -27,10 +18,10 @@ class RecordingScorer : public PairScorer {
   }
 
   void score(const ScoreRequest& req, PairScores& scores) override {
-    inner_.score(req, scores);
+    inner().score(req, scores);
     for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r) {
       const Track& t = *req.tracks[r];
-      const double thr = inner_.yes_threshold(t.label).value_or(0.5);
+      const double thr = inner().yes_threshold(t.label).value_or(0.5);
       for (int c = 0; c < static_cast<int>(req.detections.size()); ++c) {
         if (!req.gate->at(r, c) || !scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
         PairSample s;
@@ -51,7 +42,6 @@ class RecordingScorer : public PairScorer {
   }
 
  private:
-  PairScorer& inner_;
   std::vector<PairSample>& out_;
   std::size_t index_ = 0;
   const Sequence* seq_ = nullptr;
