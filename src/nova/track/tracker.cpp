@@ -20,11 +20,16 @@ double reported_score(const ClassTrackerConfig& c, const Track& t) {
   return base + c.hit_bonus * std::min(t.hits, c.hit_cap);
 }
 
+// The track's class after a match labelled `label` (TrackerConfig::track_class).
 static void vote_for_label(Track& t, const std::string& label, TrackClassRule rule) {
+  if (rule == TrackClassRule::LastDetection) {  // the release: no votes kept
+    t.label = label;
+    return;
+  }
   auto it = std::find_if(t.label_votes.begin(), t.label_votes.end(), [&](const auto& v) { return v.first == label; });
   if (it == t.label_votes.end()) t.label_votes.emplace_back(label, 1);
   else ++it->second;
-  if (rule == TrackClassRule::LastDetection || t.label.empty()) {
+  if (t.label.empty()) {
     t.label = label;
     return;
   }
@@ -120,6 +125,16 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
       run_stats_.first_scorer_error = "frame " + std::to_string(frame_index) + ": " + e.what();
     return;
   }
+  // Rows/cols per assignment group: one group per class (or class group) when the class gate is
+  // on (AB3DMOT runs one tracker per class, with its own matching algorithm), else one for all.
+  row_group_.resize(nt);
+  col_group_.resize(nd);
+  for (int r = 0; r < nt; ++r) row_group_[r] = config_.class_gate ? config_.group_of(track_ptrs_[r]->label) : "";
+  for (int c = 0; c < nd; ++c) col_group_[c] = config_.class_gate ? config_.group_of(dets_[c].label) : "";
+  groups_.clear();
+  for (const std::string& g : row_group_)
+    if (std::find(groups_.begin(), groups_.end(), g) == groups_.end()) groups_.push_back(g);
+
   frame_stats_.evaluated_pairs = solve(scores_.p, scores_.evaluated, matches);
   if (scores_.has_reference) {
     // What the prior alone would have matched on the same tracks and detections.
@@ -139,30 +154,19 @@ int Tracker::solve(const std::vector<float>& p_cells, const std::vector<std::uin
   const int nt = static_cast<int>(track_ptrs_.size()), nd = static_cast<int>(dets_.size());
   matches.clear();
   int counted = 0;
-  // Rows/cols per assignment group: one group per class (or class group) when the class gate is
-  // on (AB3DMOT runs one tracker per class, with its own matching algorithm), else one for all.
-  std::vector<std::string> groups;
-  if (config_.class_gate) {
-    for (const Track* t : track_ptrs_) {
-      const std::string g = config_.group_of(t->label);
-      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-    }
-  } else {
-    groups.push_back("");
-  }
   std::vector<int> rows, cols;
   std::vector<double> thr(nt);
   for (int r = 0; r < nt; ++r) thr[r] = yes_threshold_for(track_ptrs_[r]->label);
   const bool before = config_.rule == FeasibilityRule::YesThresholdBefore;
   const auto cell = [&](int r, int c) { return static_cast<std::size_t>(r) * nd + c; };
 
-  for (const std::string& g : groups) {
+  for (const std::string& g : groups_) {
     rows.clear();
     cols.clear();
     for (int r = 0; r < nt; ++r)
-      if (!config_.class_gate || config_.group_of(track_ptrs_[r]->label) == g) rows.push_back(r);
+      if (row_group_[r] == g) rows.push_back(r);
     for (int c = 0; c < nd; ++c)
-      if (!config_.class_gate || config_.group_of(dets_[c].label) == g) cols.push_back(c);
+      if (col_group_[c] == g) cols.push_back(c);
     if (rows.empty() || cols.empty()) continue;
     sub_cost_.resize(static_cast<int>(rows.size()), static_cast<int>(cols.size()));
     int feasible = 0;

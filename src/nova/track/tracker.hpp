@@ -74,7 +74,8 @@ class Tracker {
   double yes_threshold_for(const std::string& label) const;
   void associate(int frame_index, std::vector<Match>& matches);
   // One-to-one matches from a score matrix (rows = track_ptrs_, cols = dets_) under the gate,
-  // the feasibility rule and the per-group assignment; returns the gated evaluated cells.
+  // the feasibility rule and the per-group assignment (groups_ as associate set them); returns
+  // the gated evaluated cells.
   int solve(const std::vector<float>& p, const std::vector<std::uint8_t>& evaluated, std::vector<Match>& matches);
   void new_track(const Detection& det);
 
@@ -92,6 +93,9 @@ class Tracker {
   GateMask gate_;
   PairScores scores_;
   CostMatrix sub_cost_;
+  // Assignment groups of the frame (set by associate, read by solve): per track row, per detection
+  // column, and the distinct ones in order of first appearance among the rows.
+  std::vector<std::string> row_group_, col_group_, groups_;
   std::vector<TrackedObject> out_;
   FrameStats frame_stats_;
   RunStats run_stats_;
