@@ -111,6 +111,7 @@ ScorerSetup make_kinematic_scorer(const ScorerContext& ctx) {
 ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
   ScorerSetup s = make_kinematic_scorer(ctx);
   GtTie tie;
+  tie.same_class = false;  // label flips stay the object
   if (ctx.preset.dataset == "nuscenes") tie.metric = MatchMetric::CentreDistance;
   const YAML::Node sec = ctx.preset.section("oracle");
   if (sec && !sec.IsNull()) {
@@ -135,10 +136,6 @@ ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
   s.scorer = std::make_unique<OracleScorer>(std::move(s.scorer));
   s.gt_tie = tie;
   return s;
-}
-
-void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie) {
-  for (Sequence& seq : sequences) tie_sequence_to_gt(seq, tie.metric, tie.min_iou, tie.max_distance, tie.same_class);
 }
 
 }  // namespace nova

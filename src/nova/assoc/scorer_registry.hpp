@@ -42,14 +42,6 @@ struct ScorerContext {
   bool has_option(const std::string& name) const;
 };
 
-// How detections must be tied to ground-truth identity before tracking (the oracle's input).
-struct GtTie {
-  MatchMetric metric = MatchMetric::Iou3d;
-  double min_iou = 0.25;      // [IoU] for Iou3d
-  double max_distance = 2.0;  // [m] for CentreDistance
-  bool same_class = false;    // false: a detection ties to GT of any label (label flips stay the object)
-};
-
 struct ScorerSetup {
   std::unique_ptr<PairScorer> scorer;
   std::optional<GtTie> gt_tie;  // set: the caller loads labels and ties every sequence first
@@ -86,9 +78,7 @@ ScorerSetup make_kinematic_scorer(const ScorerContext& context);
 //   oracle: {match: iou_3d | centre_distance, iou: 0.25, distance: 2.0, same_class: false}
 // (default: centre_distance 2 m for nuScenes presets, else iou_3d 0.25, as the training labels).
 ScorerSetup make_oracle_scorer(const ScorerContext& context);
-// Ties every sequence's detections to its ground truth (throws nova::Error naming a sequence
-// without ground truth).
-void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie);
+
 
 }  // namespace nova
 

@@ -17,8 +17,8 @@ MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObj
   stats.gt_boxes = static_cast<long>(gt_rows.size());
   if (dets.empty() || gt_rows.empty()) return stats;
 
-  // One matrix for the frame; cells of different classes are infeasible, which is the same as
-  // one matching per class group.
+  // One matrix for the frame; with same_class, cells of different classes are infeasible, which is
+  // the same as one matching per class.
   CostMatrix m(static_cast<int>(dets.size()), static_cast<int>(gt_rows.size()));
   for (size_t i = 0; i < dets.size(); ++i) {
     for (size_t j = 0; j < gt_rows.size(); ++j) {
@@ -55,6 +55,10 @@ MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou,
     total.gt_boxes += s.gt_boxes;
   }
   return total;
+}
+
+void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie) {
+  for (Sequence& seq : sequences) tie_sequence_to_gt(seq, tie.metric, tie.min_iou, tie.max_distance, tie.same_class);
 }
 
 }  // namespace nova

@@ -16,6 +16,15 @@ enum class MatchMetric {
   CentreDistance,  // BEV centre distance <= match_distance (nuScenes-style)
 };
 
+// How detections are tied to ground truth: the training labels' rule (train.match) and the
+// oracle's (oracle:).
+struct GtTie {
+  MatchMetric metric = MatchMetric::Iou3d;
+  double min_iou = 0.25;      // [IoU] for Iou3d
+  double max_distance = 2.0;  // [m] for CentreDistance
+  bool same_class = true;     // false: a detection ties to GT of any label (a flipped label stays the object)
+};
+
 struct MatchStats {
   long detections = 0;  // detections seen
   long matched = 0;     // detections given a gt_id
@@ -33,5 +42,7 @@ MatchStats tie_frame_to_gt(std::vector<Detection>& dets, const std::vector<GtObj
 // sequence has none.
 MatchStats tie_sequence_to_gt(Sequence& seq, MatchMetric metric, double min_iou, double max_distance,
                               bool same_class = true);
+// Every sequence, by `tie` (throws nova::Error naming a sequence without ground truth).
+void tie_sequences_to_gt(std::vector<Sequence>& sequences, const GtTie& tie);
 
 }  // namespace nova
