@@ -43,7 +43,7 @@ CrossvalRun run_crossval(const DatasetPreset& preset, const std::vector<Sequence
     std::vector<Sequence> held;
     for (const Sequence& s : sequences)
       if (std::find(out.held_out.begin(), out.held_out.end(), s.name) != out.held_out.end()) held.push_back(s);
-    if (held.size() != out.held_out.size()) throw Error("crossval: fold " + std::to_string(f) + " names a sequence the dataset does not hold");
+    if (held.size() != out.held_out.size()) throw Error("fold " + std::to_string(f + 1) + " names a sequence the dataset does not hold");
     if (setup.gt_tie) tie_sequences_to_gt(held, *setup.gt_tie);
     Tracker tracker(setup.tracker, *setup.scorer);
     const auto t0 = std::chrono::steady_clock::now();
@@ -66,7 +66,7 @@ CrossvalRun run_crossval(const DatasetPreset& preset, const std::vector<Sequence
   }
   for (const Sequence& s : sequences) {
     auto it = by_name.find(s.name);
-    if (it == by_name.end()) throw Error("crossval: sequence '" + s.name + "' is in no fold");
+    if (it == by_name.end()) throw Error("sequence '" + s.name + "' is in no fold");
     run.results.push_back(std::move(it->second));
   }
   return run;

@@ -38,6 +38,16 @@ int parse_count(const std::string& v, const std::string& where) {
   throw Error(where + ": expected an integer, got '" + v + "'");
 }
 
+double parse_number(const std::string& v, const std::string& where) {
+  try {
+    size_t n = 0;
+    const double x = std::stod(v, &n);
+    if (n == v.size()) return x;
+  } catch (const std::exception&) {
+  }
+  throw Error(where + ": expected a number, got '" + v.substr(0, 80) + "'");
+}
+
 }  // namespace
 
 LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string, std::string>& overrides) {
@@ -89,14 +99,7 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
     else if (k == "max_candidates_per_row") c.scorer.max_candidates_per_row = parse_count(v, where);
     else if ((k == "veto" || k == "weight" || k == "veto_margin") && c.kinematic_prior) {
       // The prior-fusion settings (lm.kinematic_prior), for grids without editing the preset.
-      double x = 0;
-      try {
-        std::size_t used = 0;
-        x = std::stod(v, &used);
-        if (used != v.size()) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        throw Error(where + ": expected a number, got '" + v.substr(0, 80) + "'");
-      }
+      const double x = parse_number(v, where);
       (k == "veto" ? c.kinematic_prior->veto : k == "weight" ? c.kinematic_prior->weight : c.kinematic_prior->veto_margin) = x;
       if (const std::string e = prior_fusion_error(*c.kinematic_prior); !e.empty()) throw Error(where + ": " + e);
     }
