@@ -87,13 +87,8 @@ int run_bench_kinematic(int argc, char** argv) {
     std::vector<nova::SequenceResult> results;
     for (const auto& s : sequences) results.push_back(tracker.run(s));
     format->write_results(out.string(), args.get("data"), results);
-    std::string gt = args.get("data"), res = out.string();
-    std::vector<std::string> argv_s = {"--gt", gt, "--results", res};
-    std::vector<char*> eval_argv;
-    for (auto& a : argv_s) eval_argv.push_back(a.data());
-    std::fflush(stdout);
     const auto t0 = Clock::now();
-    const int rc = eval_reg.at("kitti").run(static_cast<int>(eval_argv.size()), eval_argv.data());
+    const int rc = nova::cli::run_command("eval", "kitti", {"--gt", args.get("data"), "--results", out.string()});
     const double es = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf("  KITTI evaluation of the results (3 classes, incl. reading): %.3f s (rc %d)\n", es, rc);
     fs::remove_all(out);

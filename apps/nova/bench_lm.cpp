@@ -17,6 +17,7 @@
 #include <torch/torch.h>
 
 #include "cli.hpp"
+#include "scoped_temp_dir.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
@@ -197,14 +198,8 @@ int run_bench_lm(int argc, char** argv) {
   const double peak16 = std::max(matmul_peak(torch::kBFloat16, 2048, 3), matmul_peak(torch::kBFloat16, 4096, 2));
   std::printf("matmul peak (torch::mm, this run): fp32 %.1f GFLOP/s, bf16 %.1f GFLOP/s\n", peak32, peak16);
 
-  const fs::path tmp = fs::temp_directory_path() / ("nova_bench_lm_" + std::to_string(::getpid()));
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{tmp};
+  const nova::cli::ScopedTempDir scratch("nova_bench_lm_");
+  const fs::path& tmp = scratch.path();
   if (!args.get_flag("skip-large")) {
     std::shared_ptr<model::NovaLm> big;
     if (args.has("model")) big = model::NovaLm::load(args.get("model"));

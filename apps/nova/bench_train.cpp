@@ -15,6 +15,7 @@
 #include <torch/torch.h>
 
 #include "cli.hpp"
+#include "scoped_temp_dir.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/dataset_format.hpp"
 #include "nova/data/preset.hpp"
@@ -89,15 +90,9 @@ int run_bench_train(int argc, char** argv) {
   std::vector<nova::Sequence> sequences = format->read(args.get("data"), preset, ro);
   torch::set_num_threads(threads);
 
-  const fs::path work = fs::temp_directory_path() / ("nova-bench-train-" + std::to_string(::getpid()));
+  const nova::cli::ScopedTempDir scratch("nova-bench-train-");
+  const fs::path& work = scratch.path();
   fs::create_directories(work);
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{work};
   const std::string init = (work / "init").string();
   nova::train::write_scratch_model(init, config.scratch_arch, preset.split, config.mining.seed);
 

@@ -126,4 +126,15 @@ GroupRegistrar::GroupRegistrar(const std::string& group, const std::string& name
   group_registry(group)[name] = Command{name, summary, std::move(fn)};
 }
 
+int run_command(const std::string& group, const std::string& name, std::vector<std::string> args) {
+  auto& r = group.empty() ? registry() : group_registry(group);
+  const auto it = r.find(name);
+  if (it == r.end())
+    throw Error("command '" + (group.empty() ? name : group + " " + name) + "' is not built into this binary");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  std::fflush(stdout);  // keep the caller's output before the command's
+  return it->second.run(static_cast<int>(argv.size()), argv.data());
+}
+
 }  // namespace nova::cli

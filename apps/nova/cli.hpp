@@ -56,6 +56,11 @@ struct GroupRegistrar {
   GroupRegistrar(const std::string& group, const std::string& name, const std::string& summary, CommandFn fn);
 };
 
+// Runs a registered command in-process — group "" for a top-level command ("train"), else a
+// sub-command ("eval", "kitti") — with its arguments only, as main passes them. Returns its exit
+// code; throws nova::Error when the command is not built into this binary.
+int run_command(const std::string& group, const std::string& name, std::vector<std::string> args);
+
 }  // namespace nova::cli
 
 #define NOVA_CONCAT_INNER(a, b) a##b

@@ -36,22 +36,6 @@ namespace fs = std::filesystem;
 // The metrics the summary keeps per row (those a row lacks are left out).
 const std::vector<std::string> kSummaryMetrics = {"sAMOTA", "AMOTA", "MOTA", "IDS", "FRAG", "HOTA", "FP", "FN", "GT"};
 
-// Runs a registered command in-process (its arguments only, as main passes them).
-int run_command(const std::string& group, const std::string& name, std::vector<std::string> argv) {
-  nova::cli::Command* cmd = nullptr;
-  if (group.empty()) {
-    auto& r = nova::cli::registry();
-    if (auto it = r.find(name); it != r.end()) cmd = &it->second;
-  } else {
-    auto& r = nova::cli::group_registry(group);
-    if (auto it = r.find(name); it != r.end()) cmd = &it->second;
-  }
-  if (!cmd) throw nova::Error("command '" + group + " " + name + "' is not built into this binary");
-  std::vector<char*> ptrs;
-  for (auto& a : argv) ptrs.push_back(a.data());
-  return cmd->run(static_cast<int>(ptrs.size()), ptrs.data());
-}
-
 std::string join(const std::vector<std::string>& v, const char* sep = ",") {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
@@ -107,7 +91,7 @@ void evaluate(const nova::DatasetPreset& preset, const std::string& format, cons
           fs::create_directory_symlink(fs::absolute(fs::path(data_dir) / sub), link);
       }
     }
-    run_command("eval", "kitti", {"--gt", gt, "--results", results_dir, "--config", preset.path, "--json", json_path,
+    nova::cli::run_command("eval", "kitti", {"--gt", gt, "--results", results_dir, "--config", preset.path, "--json", json_path,
                                   "--no-per-sequence"});
   } else if (format == "nuscenes") {
     const auto [root, version] = nova::resolve_nuscenes_root(data_dir);
@@ -119,7 +103,7 @@ void evaluate(const nova::DatasetPreset& preset, const std::string& format, cons
     } else {
       a.insert(a.end(), {"--eval-set", "all"});
     }
-    run_command("eval", "nuscenes", a);
+    nova::cli::run_command("eval", "nuscenes", a);
   } else {
     throw nova::Error("no evaluation for dataset format '" + format + "' (kitti, nuscenes)");
   }
@@ -206,7 +190,7 @@ int run_crossval_cmd(int argc, char** argv) {
                                     "--threads", std::to_string(threads), "--no-progress",
                                     "--detector", args.get("detector")};
       if (args.has("epochs")) a.insert(a.end(), {"--epochs", args.get("epochs")});
-      run_command("", "train", a);
+      nova::cli::run_command("", "train", a);
     }
     trained[fold] = dir;
     return dir;
