@@ -1,6 +1,9 @@
 # nova_module(<name> [DIR subdir] [DEPS targets...])
-# One static library per module folder src/nova/<name>/ (every .cpp in it, found by glob so a new
+# One shared library per module folder src/nova/<name>/ (every .cpp in it, found by glob so a new
 # file needs no CMake edit). The pseudo-dependency TORCH links libtorch and sets up its flags.
+# Shared, so that the `nova` binary and its on-demand language-model module (libnova_lm.so,
+# apps/nova/CMakeLists.txt) share one copy of every registry; -fno-semantic-interposition keeps
+# calls inside a library as fast as in a static one.
 function(nova_module name)
   cmake_parse_arguments(M "" "DIR" "DEPS" ${ARGN})
   if(NOT M_DIR)
@@ -9,7 +12,7 @@ function(nova_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/nova/${M_DIR}/*.cpp)
   set(target nova_${name})
   if(srcs)
-    add_library(${target} STATIC ${srcs})
+    add_library(${target} SHARED ${srcs})
     set(scope PUBLIC)
   else()
     add_library(${target} INTERFACE)
@@ -25,7 +28,7 @@ function(nova_module name)
   endif()
   target_link_libraries(${target} ${scope} ${deps} Threads::Threads)
   if(srcs)
-    target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-semantic-interposition)
   endif()
 endfunction()
 

@@ -1,8 +1,15 @@
 #include "cli.hpp"
 
+#include <cerrno>
+#include <cmath>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <limits>
 
+#include "lm_module.hpp"
 #include "nova/core/error.hpp"
 
 namespace nova::cli {
@@ -33,7 +40,7 @@ bool Args::parse(int argc, char** argv) {
       std::fputs(help().c_str(), stdout);
       return false;
     }
-    if (a.rfind("--", 0) != 0) throw Error("nova " + command_ + ": unexpected argument '" + a + "' (see --help)");
+    if (a.rfind("--", 0) != 0) throw Error("unexpected argument '" + a + "' (see --help)");
     std::string name = a.substr(2), value;
     bool has_value = false;
     if (auto eq = name.find('='); eq != std::string::npos) {
@@ -42,21 +49,21 @@ bool Args::parse(int argc, char** argv) {
       has_value = true;
     }
     const Spec* s = find(name);
-    if (!s) throw Error("nova " + command_ + ": unknown option '--" + name + "' (see --help)");
+    if (!s) throw Error("unknown option '--" + name + "' (see --help)");
     if (s->is_flag) {
-      if (has_value) throw Error("nova " + command_ + ": --" + name + " takes no value");
+      if (has_value) throw Error("--" + name + " takes no value");
       values_[name] = "1";
       continue;
     }
     if (!has_value) {
-      if (i + 1 >= argc) throw Error("nova " + command_ + ": --" + name + " needs a value <" + s->value_name + ">");
+      if (i + 1 >= argc) throw Error("--" + name + " needs a value <" + s->value_name + ">");
       value = argv[++i];
     }
     values_[name] = value;
   }
   for (const auto& s : specs_)
     if (s.required && !values_.count(s.name))
-      throw Error("nova " + command_ + ": missing required option --" + s.name + " (see --help)");
+      throw Error("missing required option --" + s.name + " (see --help)");
   return true;
 }
 
@@ -71,22 +78,28 @@ std::string Args::get(const std::string& name) const {
   NOVA_ASSERT(s != nullptr);
   if (auto it = values_.find(name); it != values_.end()) return it->second;
   if (s->default_value) return *s->default_value;
-  throw Error("nova " + command_ + ": option --" + name + " is required here");
+  throw Error("option --" + name + " is required here");
 }
 
 double Args::get_double(const std::string& name) const {
   const std::string v = get(name);
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0') throw Error("nova " + command_ + ": --" + name + ": not a number: '" + v + "'");
+  if (v.empty() || *end != '\0') throw Error("--" + name + ": not a number: '" + v.substr(0, 60) + "'");
+  if (!std::isfinite(d)) throw Error("--" + name + ": must be a finite number, got '" + v.substr(0, 60) + "'");
   return d;
 }
 
 int Args::get_int(const std::string& name) const {
   const std::string v = get(name);
   char* end = nullptr;
-  const long d = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0') throw Error("nova " + command_ + ": --" + name + ": not an integer: '" + v + "'");
+  errno = 0;
+  const long long d = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0') throw Error("--" + name + ": not an integer: '" + v.substr(0, 60) + "'");
+  // Never cut to 32 bits: --epochs 99999999999 must not run 1215752191 epochs.
+  if (errno == ERANGE || d > std::numeric_limits<int>::max() || d < std::numeric_limits<int>::min())
+    throw Error("--" + name + ": " + v.substr(0, 60) + " is out of range (at most " +
+                std::to_string(std::numeric_limits<int>::max()) + ")");
   return static_cast<int>(d);
 }
 
@@ -126,15 +139,29 @@ GroupRegistrar::GroupRegistrar(const std::string& group, const std::string& name
   group_registry(group)[name] = Command{name, summary, std::move(fn)};
 }
 
-int run_command(const std::string& group, const std::string& name, std::vector<std::string> args) {
+const Command* find_command(const std::string& group, const std::string& name) {
   auto& r = group.empty() ? registry() : group_registry(group);
-  const auto it = r.find(name);
-  if (it == r.end())
-    throw Error("command '" + (group.empty() ? name : group + " " + name) + "' is not built into this binary");
+  auto it = r.find(name);
+  if (it == r.end() && load_lm_module().empty()) it = r.find(name);
+  return it == r.end() ? nullptr : &it->second;
+}
+
+const std::map<std::string, Command>& all_commands(const std::string& group) {
+  load_lm_module();  // a failure only means its commands are not listed
+  return group.empty() ? registry() : group_registry(group);
+}
+
+int run_command(const std::string& group, const std::string& name, std::vector<std::string> args) {
+  const Command* cmd = find_command(group, name);
+  if (cmd == nullptr) {
+    const std::string& why = load_lm_module();
+    throw Error("command '" + (group.empty() ? name : group + " " + name) + "' is not built into this binary" +
+                (why.empty() ? "" : " (" + why + ")"));
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   std::fflush(stdout);  // keep the caller's output before the command's
-  return it->second.run(static_cast<int>(argv.size()), argv.data());
+  return cmd->run(static_cast<int>(argv.size()), argv.data());
 }
 
 }  // namespace nova::cli

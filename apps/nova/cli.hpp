@@ -56,6 +56,12 @@ struct GroupRegistrar {
   GroupRegistrar(const std::string& group, const std::string& name, const std::string& summary, CommandFn fn);
 };
 
+// The command `name` of `group` ("" for top level), loading the language-model module
+// (lm_module.hpp) when it is not built into the binary itself; nullptr when it exists nowhere.
+const Command* find_command(const std::string& group, const std::string& name);
+// Every command of `group`, the language-model module's included (loaded for the listing).
+const std::map<std::string, Command>& all_commands(const std::string& group);
+
 // Runs a registered command in-process — group "" for a top-level command ("train"), else a
 // sub-command ("eval", "kitti") — with its arguments only, as main passes them. Returns its exit
 // code; throws nova::Error when the command is not built into this binary.

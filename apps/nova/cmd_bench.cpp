@@ -9,7 +9,7 @@ namespace {
 
 void print_benchmarks() {
   std::printf("usage: nova bench <benchmark> [options]\n\nbenchmarks:\n");
-  for (const auto& [name, cmd] : nova::cli::group_registry("bench"))
+  for (const auto& [name, cmd] : nova::cli::all_commands("bench"))
     std::printf("  %-12s %s\n", name.c_str(), cmd.summary.c_str());
   std::printf("\n`nova bench <benchmark> --help` describes its options.\n");
 }
@@ -19,13 +19,12 @@ int run_bench(int argc, char** argv) {
     print_benchmarks();
     return argc < 1 ? 2 : 0;
   }
-  auto& reg = nova::cli::group_registry("bench");
-  auto it = reg.find(argv[0]);
-  if (it == reg.end()) {
+  const nova::cli::Command* cmd = nova::cli::find_command("bench", argv[0]);
+  if (cmd == nullptr) {
     std::fprintf(stderr, "nova bench: unknown benchmark '%s' (see nova bench --help)\n", argv[0]);
     return 2;
   }
-  return it->second.run(argc - 1, argv + 1);
+  return cmd->run(argc - 1, argv + 1);
 }
 
 }  // namespace

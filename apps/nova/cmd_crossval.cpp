@@ -152,7 +152,7 @@ int run_crossval_cmd(int argc, char** argv) {
   auto format = nova::make_dataset_format(format_name);
   const std::vector<std::string> scorers = nova::split_name_list(args.get("scorers"), "--scorers");
   for (const auto& s : scorers)
-    if (!nova::scorer_registry().count(s)) throw nova::Error("--scorers: unknown scorer '" + s + "'");
+    if (!nova::has_scorer(s)) throw nova::Error("--scorers: unknown scorer '" + s + "'");
   std::map<std::string, std::string> options;
   if (args.has("model")) options["model"] = args.get("model");
   if (args.has("adapter")) options["adapter"] = args.get("adapter");

@@ -2,13 +2,16 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "lm_module.hpp"
 
 namespace {
 int run_version(int argc, char** argv) {
   nova::cli::Args args("version", "Print nova's version and build options.");
   if (!args.parse(argc, argv)) return 0;
 #ifdef NOVA_WITH_TORCH
-  std::printf("nova 0.1.0 (language-model scorer: built)\n");
+  // Only looked for, not loaded: `version` must start as fast as any command that needs no tensor.
+  std::printf("nova 0.1.0 (language-model scorer: built, loaded on demand from %s)\n",
+              nova::cli::lm_module_path().c_str());
 #else
   std::printf("nova 0.1.0 (language-model scorer: not built, libtorch missing)\n");
 #endif

@@ -29,15 +29,34 @@ std::map<std::string, ScorerFactory>& scorer_registry() {
 
 void register_scorer(const std::string& name, ScorerFactory factory) { scorer_registry()[name] = std::move(factory); }
 
+namespace {
+ScorerLoader& scorer_loader() {
+  static ScorerLoader loader;
+  return loader;
+}
+// The loader's outcome: "" when it ran and succeeded (or none is set), else its reason.
+const std::string& run_scorer_loader_once() {
+  static const std::string outcome = scorer_loader() ? scorer_loader()() : std::string();
+  return outcome;
+}
+}  // namespace
+
+void set_scorer_loader(ScorerLoader loader) { scorer_loader() = std::move(loader); }
+
+bool has_scorer(const std::string& name) {
+  if (scorer_registry().count(name)) return true;
+  run_scorer_loader_once();
+  return scorer_registry().count(name) > 0;
+}
+
 ScorerSetup make_scorer(const std::string& name, const ScorerContext& context) {
-  const auto& r = scorer_registry();
-  auto it = r.find(name);
-  if (it == r.end()) {
+  if (!has_scorer(name)) {
     std::string known;
-    for (const auto& [n, _] : r) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown scorer '" + name + "' (known: " + known + ")");
+    for (const auto& [n, _] : scorer_registry()) known += (known.empty() ? "" : ", ") + n;
+    const std::string& why = run_scorer_loader_once();
+    throw Error("unknown scorer '" + name + "' (known: " + known + ")" + (why.empty() ? "" : "; " + why));
   }
-  return it->second(context);
+  return scorer_registry().at(name)(context);
 }
 
 namespace {

@@ -4,9 +4,9 @@
 // with its effective TrackerConfig (the preset's `tracker:` section plus the scorer's own overrides),
 // so each scorer decides its lifecycle and feasibility rule from its own config section.
 //
-// Built in: "kinematic" (listed explicitly in scorer_registry.cpp — static registration does not
-// survive static libraries). Scorers living in other libraries (the LM scorer, src/nova/assoc/lm/)
-// register from a file compiled into the `nova` binary, e.g. apps/nova/scorer_lm.cpp:
+// Built in: "kinematic" and "oracle" (listed explicitly in scorer_registry.cpp). Scorers living in
+// other libraries (the LM scorer, src/nova/assoc/lm/) register statically from a file of the
+// program, e.g. apps/nova/scorer_lm.cpp, compiled into the on-demand module libnova_lm.so:
 //
 //   #include "nova/assoc/scorer_registry.hpp"
 //   static nova::ScorerSetup make_lm(const nova::ScorerContext& ctx) {
@@ -56,6 +56,13 @@ std::map<std::string, ScorerFactory>& scorer_registry();
 void register_scorer(const std::string& name, ScorerFactory factory);
 // Throws nova::Error listing the known scorers when `name` is not one.
 ScorerSetup make_scorer(const std::string& name, const ScorerContext& context);
+// True when `name` is registered (after trying the loader, below).
+bool has_scorer(const std::string& name);
+// Asked once, the first time a name is not registered: may load code that registers more scorers
+// (the `nova` binary loads its language-model module, which holds "lm"). Returns "" on success,
+// else why it could not, which the unknown-scorer error then quotes.
+using ScorerLoader = std::function<std::string()>;
+void set_scorer_loader(ScorerLoader loader);
 
 // "a=1,b=2" → {a: 1, b: 2} added to `out` (later keys win); `where` prefixes errors
 // ("nova track: --scorer-opt: expected key=value, got 'x'").
