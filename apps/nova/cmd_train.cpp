@@ -76,7 +76,7 @@ int run_train(int argc, char** argv) {
                                : nova::split_name_list(args.get("val-sequences"), "--val-sequences");
   for (const auto& v : config.val_sequences)
     if (std::find(config.train_sequences.begin(), config.train_sequences.end(), v) != config.train_sequences.end())
-      throw nova::Error("nova train: sequence '" + v + "' is both a train and a val sequence");
+      throw nova::Error("sequence '" + v + "' is both a train and a val sequence");
 
   // Data: the preset's train / val sequence lists select from the folder.
   auto format = nova::make_dataset_format(preset.dataset);
@@ -132,7 +132,7 @@ int run_train(int argc, char** argv) {
     if (opt.distributed.rank == 0)
       std::fprintf(stderr, "# on-policy pairs (kinematic tracker on the train sequences): %ld, %ld true continuations, "
                            "drawn at ratio %g\n", st.pairs, st.same, config.mining.ratio_on_policy);
-    if (opt.on_policy.empty()) throw nova::Error("nova train: train.ratios.on_policy > 0 but the tracker asked no pair");
+    if (opt.on_policy.empty()) throw nova::Error("train.ratios.on_policy > 0 but the tracker asked no pair");
   }
   const auto result = nova::train::train_model(config, preset.split, std::move(train_seqs), std::move(val_seqs), opt);
   if (opt.distributed.rank == 0)

@@ -1,12 +1,15 @@
 // The fast batched scorer (shared header KV, one row per track with block-masked candidates,
 // positions continuing after the history) gives the same p_yes as one prompt per pair, to 1e-4 in
-// fp32, for the tiny shape and for a reduced-layer Qwen2.5-0.5B-width shape; bf16 autocast stays
-// close to fp32.
+// fp32, for the tiny shape and for a reduced-layer Qwen2.5-0.5B-width shape; bf16 scoring runs on
+// a decoder whose weights are exactly a one-time cast of the fp32 ones, and stays close to fp32.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
+#include "nova/core/error.hpp"
+#include "nova/model/lora_adapter.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_head_lm.hpp"
 #include "nova/model/nova_head_scorer.hpp"
@@ -120,7 +123,34 @@ TEST(FastPath, TextGeometryModeEqualsPerPair) {
   EXPECT_LE(compare(s, random_frame(13, 4, 5, 0.8)), 1e-4);
 }
 
-TEST(FastPath, Bf16AutocastIsCloseToFp32) {
+TEST(Bf16Decoder, WeightsAreOneTimeCastAndMadeOnce) {
+  auto m = tiny_model(5);
+  const auto before = m->lm->named_parameters(true);
+  auto d16 = m->bf16_decoder();
+  EXPECT_EQ(d16.ptr().get(), m->bf16_decoder().ptr().get()) << "second call made a new copy";
+  const auto cast = d16->named_parameters(true);
+  ASSERT_EQ(cast.size(), before.size());
+  for (const auto& item : before) {
+    const torch::Tensor* c = cast.find(item.key());
+    ASSERT_NE(c, nullptr) << item.key();
+    EXPECT_EQ(c->scalar_type(), torch::kBFloat16) << item.key();
+    EXPECT_FALSE(c->requires_grad()) << item.key();
+    EXPECT_TRUE(torch::equal(*c, item.value().to(torch::kBFloat16))) << item.key() << " is not the one-time cast";
+    EXPECT_EQ(item.value().scalar_type(), torch::kFloat32) << item.key() << ": the fp32 reference was changed";
+  }
+}
+
+TEST(Bf16Decoder, RefusesAnUnmergedAdapter) {
+  auto m = tiny_model(6);
+  LoraConfig cfg;
+  cfg.settings = {4, 8, 0};
+  attach_lora(m->lm, cfg);
+  EXPECT_THROW(cast_decoder(m->lm, torch::kBFloat16), nova::Error);
+  merge_lora(m->lm);
+  EXPECT_NO_THROW(cast_decoder(m->lm, torch::kBFloat16));
+}
+
+TEST(FastPath, Bf16IsCloseToFp32AndFastEqualsPerPairInBf16) {
   auto m = tiny_model(4);
   ScorerOptions opt;
   opt.threads = 2;
@@ -137,7 +167,8 @@ TEST(FastPath, Bf16AutocastIsCloseToFp32) {
     any += std::abs(p32[i] - p16[i]);
   }
   EXPECT_LT(worst, 0.05);
-  EXPECT_GT(any, 0.0) << "bf16 run gave bit-identical results: autocast not active?";
+  EXPECT_GT(any, 0.0) << "bf16 run gave bit-identical results: bf16 not active?";
+  EXPECT_LE(compare(s, f), 0.02) << "fast and per-pair paths disagree in bf16";
 }
 
 TEST(FastPath, QwenWidthShapeEqualsPerPair) {
@@ -185,4 +216,28 @@ TEST(FastPath, TrackRelativeGeometryEqualsPerPairAndChangesTheScores) {
   double diff = 0;
   for (size_t i = 0; i < absolute.size(); ++i) diff = std::max(diff, double(std::abs(absolute[i] - relative[i])));
   EXPECT_GT(diff, 1e-3) << "the geometry frame did not reach the encoder input";
+}
+
+// Issue 14 finding 7: all-NaN weights gave NaN p(Yes), which compares false against every veto
+// threshold and so silently turned the LM off. It is a FatalError naming the model instead.
+TEST(FastPath, ANanModelIsAFatalErrorNamingTheModel) {
+  auto m = tiny_model(7);
+  m->source = "models/broken";
+  {
+    torch::NoGradGuard ng;
+    m->lm->model->norm->weight.fill_(std::numeric_limits<float>::quiet_NaN());
+  }
+  ScorerOptions opt;
+  opt.threads = 1;
+  NovaPairScorer s(m, kitti_split(), opt);
+  auto f = random_frame(15, 2, 3, 1.0);
+  std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
+  std::vector<float> p;
+  try {
+    s.score_batch(hs, f.detections, f.pairs, p);
+    FAIL() << "NaN scores were accepted";
+  } catch (const nova::FatalError& e) {
+    EXPECT_EQ(std::string(e.what()), "models/broken: p(Yes) is NaN (the weights hold NaN or Inf?); refusing to score with it");
+  }
+  EXPECT_THROW(s.score_one(f.tracks[0], f.detections[0]), nova::FatalError);
 }

@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/track/tracker.hpp"
 
@@ -39,6 +40,7 @@ class TestScorer : public PairScorer {
   std::string name() const override { return "test"; }
   void score(const ScoreRequest& req, PairScores& s) override {
     if (req.frame == fail_at) throw std::runtime_error("boom");
+    if (req.frame == fatal_at) throw FatalError("model: p(Yes) is NaN");
     for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r)
       for (int c = 0; c < static_cast<int>(req.detections.size()); ++c) {
         if (!req.gate->at(r, c)) continue;
@@ -52,7 +54,7 @@ class TestScorer : public PairScorer {
   void on_birth(Track& t) override { births.push_back(t.id); }
   void on_match(Track& t, const Detection&) override { matched.push_back(t.id); }
   void on_remove(const Track& t) override { removed.push_back(t.id); }
-  int fail_at = -1;
+  int fail_at = -1, fatal_at = -1;
   std::map<std::pair<int, int>, double> table;
   std::vector<int> births, matched, removed;
 };
@@ -254,6 +256,17 @@ TEST(Tracker, AScorerFailureNeverEscapesAFrame) {
   EXPECT_NE(t.run_stats().first_scorer_error.find("boom"), std::string::npos);
   EXPECT_EQ(ids(out), std::vector<int>{2});  // unmatched: the detection started a track
   EXPECT_EQ(ids(t.step(frame(2, {det(0.2)}))), std::vector<int>{2});
+}
+
+// A FatalError (a model giving NaN) ends the run: skipping it frame after frame would track
+// without the model while appearing to use it.
+TEST(Tracker, AFatalScorerErrorEndsTheRun) {
+  TestScorer s;
+  s.fatal_at = 1;
+  Tracker t(base_config(), s);
+  t.begin_sequence("seq");
+  t.step(frame(0, {det(0)}));
+  EXPECT_THROW(t.step(frame(1, {det(0.1)})), FatalError);
 }
 
 TEST(Tracker, BadBoxesAreGatedOutNotFatal) {

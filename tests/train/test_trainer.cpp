@@ -151,6 +151,29 @@ TEST(Trainer, LossFallsWhenOverfittingATinySet) {
   EXPECT_FALSE(fs::exists(out.str(".export.tmp")));
 }
 
+TEST(Trainer, Bf16TrainingRunsAndFollowsTheFp32Loss) {
+  // bf16 autocast for the decoder's matmuls, fp32 master weights, the Geometry Encoder and quality
+  // head in fp32 (under autocast their LayerNorm once failed: "expected scalar type BFloat16").
+  TrainConfig c = tiny_config();
+  c.scratch_optim.epochs = 12;
+  c.scratch_optim.warmup = 0.05;
+  c.scratch_optim.lr_lm = c.scratch_optim.lr_head = 5e-3;
+  std::vector<double> loss[2];
+  for (int bf16 = 0; bf16 < 2; ++bf16) {
+    TempDir out(bf16 ? "bf16" : "fp32");
+    TrainerOptions o = tiny_options(tiny_model_dir(), out.str());
+    o.bf16 = bf16 == 1;
+    const TrainResult r = train_model(c, kitti_split(), {scene(3, 8)}, {scene(3, 8, "v")}, o);
+    ASSERT_TRUE(r.finished);
+    for (const auto& e : r.epochs) loss[bf16].push_back(e.train_loss);
+  }
+  ASSERT_EQ(loss[0].size(), loss[1].size());
+  for (size_t e = 0; e < loss[0].size(); ++e)
+    EXPECT_NEAR(loss[1][e], loss[0][e], 0.1) << "epoch " << e + 1;
+  EXPECT_NE(loss[0].back(), loss[1].back()) << "bf16 gave the fp32 losses exactly: autocast not active?";
+  EXPECT_LT(loss[1].back(), 0.5 * loss[1].front()) << "bf16 training did not learn";
+}
+
 TEST(Trainer, LoraOnAPretrainedModelFreezesTheBaseAndExportsAPeftAdapter) {
   // docs/design.md §1.4: base frozen, LoRA on q/k/v/o; embeddings, LM head, encoder and head train.
   TrainConfig c = tiny_config();

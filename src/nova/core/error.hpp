@@ -12,6 +12,14 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// An error that must end the whole run, not only the frame it happened in — a model whose output
+// is NaN would otherwise be skipped frame after frame. The tracker lets it through where it counts
+// other scorer failures and goes on.
+class FatalError : public Error {
+ public:
+  using Error::Error;
+};
+
 // "path:line: message" (line <= 0 omits the line).
 Error error_at(const std::string& path, long line, const std::string& message);
 

@@ -41,6 +41,12 @@ std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, NovaHead head, s
   return m;
 }
 
+Qwen2ForCausalLM NovaLm::bf16_decoder() {
+  std::lock_guard<std::mutex> lock(bf16_mutex_);
+  if (!bf16_) bf16_ = cast_decoder(lm, torch::kBFloat16);
+  return bf16_;
+}
+
 std::shared_ptr<NovaLm> NovaLm::load(const std::string& model_dir, const std::string& adapter_dir,
                                      bool allow_missing_geo) {
   if (!fs::is_directory(model_dir)) throw Error(model_dir + ": not a model directory");
@@ -57,7 +63,9 @@ std::shared_ptr<NovaLm> NovaLm::load(const std::string& model_dir, const std::st
   if (fs::exists(geo)) load_nova_head(head, geo);
   else if (!allow_missing_geo) throw Error(geo + ": missing (the Geometry Encoder weights)");
   auto tok = std::make_shared<Tokenizer>(Tokenizer::from_file((fs::path(model_dir) / "tokenizer.json").string()));
-  return from_parts(lm, head, tok, model_dir);
+  auto m = from_parts(lm, head, tok, model_dir);
+  m->source = model_dir + (adapter_dir.empty() ? "" : " + adapter " + adapter_dir);
+  return m;
 }
 
 }  // namespace nova::model

@@ -4,6 +4,7 @@
 // model.safetensors (or shards), tokenizer.json and geo_components.safetensors; an optional
 // PEFT adapter directory adds LoRA weights (merged into the base for inference speed).
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "nova/model/nova_head.hpp"
@@ -17,6 +18,7 @@ struct NovaLm {
   NovaHead head{nullptr};
   std::shared_ptr<Tokenizer> tokenizer;
   int box_id = -1, yes_id = -1, no_id = -1;  // `<box>`, ` Yes`, ` No`
+  std::string source;                         // the model directory it was loaded from (for errors)
 
   // Loads DIR (+ adapter DIR, merged into the weights). Without
   // geo_components.safetensors the head is freshly initialised with `seed` only when
@@ -26,6 +28,16 @@ struct NovaLm {
   // Builds from parts (tests, `nova model init`): resolves the special ids and checks them.
   static std::shared_ptr<NovaLm> from_parts(Qwen2ForCausalLM lm, NovaHead head, std::shared_ptr<Tokenizer> tok,
                                             const std::string& where);
+
+  // The decoder with every weight cast to bf16 once, made on the first call and then kept (half
+  // the fp32 decoder's memory again). bf16 scoring runs on it directly, as Hugging Face's
+  // torch_dtype=bfloat16 does — no autocast, which re-casts each fp32 weight on every call.
+  // `lm` must not change afterwards (scoring only; training uses autocast). Thread-safe.
+  Qwen2ForCausalLM bf16_decoder();
+
+ private:
+  std::mutex bf16_mutex_;
+  Qwen2ForCausalLM bf16_{nullptr};
 };
 
 }  // namespace nova::model

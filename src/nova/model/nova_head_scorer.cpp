@@ -1,9 +1,9 @@
 #include "nova/model/nova_head_scorer.hpp"
 
-#include <ATen/autocast_mode.h>
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <deque>
 
@@ -14,29 +14,6 @@
 namespace nova::model {
 
 namespace {
-
-// bf16 autocast for the duration of a forward. The autocast weight cache (bf16 copies of the
-// parameters) is kept across forwards on purpose — the weights do not change while scoring —
-// and dropped in the scorer's destructor.
-class AutocastScope {
- public:
-  explicit AutocastScope(bool on) : on_(on) {
-    if (!on_) return;
-    prev_ = at::autocast::is_cpu_enabled();
-    prev_type_ = at::autocast::get_autocast_cpu_dtype();
-    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
-    at::autocast::set_cpu_enabled(true);
-  }
-  ~AutocastScope() {
-    if (!on_) return;
-    at::autocast::set_cpu_enabled(prev_);
-    at::autocast::set_autocast_cpu_dtype(prev_type_);
-  }
-
- private:
-  bool on_, prev_ = false;
-  at::ScalarType prev_type_ = at::kBFloat16;
-};
 
 struct CandidateIds {  // tokenized candidate section for one (label, frame), box-token mode
   std::string label;
@@ -77,6 +54,15 @@ struct NovaPairScorer::Impl {
   std::vector<float> feats;
   std::vector<int> out_pair;
 
+  std::string nan_message() const {
+    return (m->source.empty() ? std::string("the model") : m->source) +
+           ": p(Yes) is NaN (the weights hold NaN or Inf?); refusing to score with it";
+  }
+
+  // The decoder of the current mode: fp32 (the reference) or the model's bf16 copy, its weights
+  // cast once (NovaLm::bf16_decoder) — every activation then follows the weights' dtype.
+  Qwen2ForCausalLM decoder() { return opt.bf16 ? m->bf16_decoder() : m->lm; }
+
   double attention_flops(double queries, double keys) const {
     const auto& c = m->lm->config;
     return 4.0 * c.num_attention_heads * c.head_dim * queries * keys * c.num_hidden_layers;
@@ -89,8 +75,8 @@ struct NovaPairScorer::Impl {
     std::vector<int64_t> id64(header_ids.begin(), header_ids.end());
     auto ids_t = torch::from_blob(id64.data(), {1, n}, torch::kInt64);
     auto pos_t = torch::arange(n, torch::kInt64).unsqueeze(0);
-    AutocastScope ac(opt.bf16);
-    m->lm->model->forward(m->lm->embed(ids_t), pos_t, causal_mask(1, n), nullptr, &header_kv);
+    auto dec = decoder();
+    dec->model->forward(dec->embed(ids_t), pos_t, causal_mask(1, n), nullptr, &header_kv);
     header_kv_mode = mode;
   }
 
@@ -103,20 +89,12 @@ struct NovaPairScorer::Impl {
 
   // Scatters Geometry Encoder outputs into the `<box>` slots of embeds [B, R, d].
   torch::Tensor embed_with_boxes(const torch::Tensor& ids_t, int64_t B, int64_t R) {
-    torch::Tensor e = m->lm->embed(ids_t);
+    torch::Tensor e = decoder()->embed(ids_t);  // [B·R... as ids, d] in the decoder's dtype
     if (slot_idx.empty()) return e;
     const int64_t ns = static_cast<int64_t>(slot_idx.size());
     auto f = torch::from_blob(feats.data(), {ns, kBoxFeatures}, torch::kFloat32);
-    torch::Tensor enc;
-    {
-      // The encoder runs a handful of boxes: keep it in fp32 (CPU autocast would feed its
-      // LayerNorm bf16 activations with f32 weights, which libtorch 1.13 rejects).
-      const bool was = at::autocast::is_cpu_enabled();
-      at::autocast::set_cpu_enabled(false);
-      enc = m->head->encode(f);
-      at::autocast::set_cpu_enabled(was);
-    }
-    enc = enc.to(e.scalar_type());
+    // The encoder runs a handful of boxes: always fp32, its output cast to the decoder's dtype.
+    const torch::Tensor enc = m->head->encode(f).to(e.scalar_type());
     auto idx = torch::from_blob(slot_idx.data(), {ns}, torch::kInt64);
     const int64_t d = e.size(2);
     return e.view({B * R, d}).index_copy(0, idx, enc).view({B, R, d});
@@ -153,15 +131,10 @@ NovaPairScorer::NovaPairScorer(std::shared_ptr<NovaLm> model, ClassSplit split, 
   I.m->head->eval();
 }
 
-NovaPairScorer::~NovaPairScorer() {
-  if (impl_ && impl_->header_kv_mode == 1) at::autocast::clear_cache();
-}
+NovaPairScorer::~NovaPairScorer() = default;
 
 const ScorerOptions& NovaPairScorer::options() const { return impl_->opt; }
-void NovaPairScorer::set_bf16(bool on) {
-  if (impl_->opt.bf16 && !on) at::autocast::clear_cache();
-  impl_->opt.bf16 = on;
-}
+void NovaPairScorer::set_bf16(bool on) { impl_->opt.bf16 = on; }
 const ScorerCounters& NovaPairScorer::counters() const { return impl_->counters; }
 void NovaPairScorer::reset_counters() { impl_->counters = {}; }
 const NovaLm& NovaPairScorer::model() const { return *impl_->m; }
@@ -180,13 +153,14 @@ float NovaPairScorer::score_one(std::span<const Detection> history, const Detect
   if (used != boxes.size()) throw Error("prompt has fewer <box> tokens than boxes");
   std::vector<int64_t> id64(toks.begin(), toks.end());
   auto ids_t = torch::from_blob(id64.data(), {1, n}, torch::kInt64);
-  AutocastScope ac(I.opt.bf16);
+  auto dec = I.decoder();
   auto e = I.embed_with_boxes(ids_t, 1, n);
-  auto hidden = I.m->lm->model->forward(e, torch::arange(n, torch::kInt64).unsqueeze(0), causal_mask(1, n));
+  auto hidden = dec->model->forward(e, torch::arange(n, torch::kInt64).unsqueeze(0), causal_mask(1, n));
   // The reference reads the full vocabulary's logits at the last prompt token.
-  auto logits = I.m->lm->logits(hidden.select(1, n - 1)).to(torch::kFloat32).squeeze(0);  // [V]
+  auto logits = dec->logits(hidden.select(1, n - 1)).to(torch::kFloat32).squeeze(0);  // [V]
   auto two = logits.index_select(0, I.no_yes);
   const float p = torch::softmax(two, 0)[1].item<float>();
+  if (std::isnan(p)) throw FatalError(I.nan_message());
   const auto& c = I.m->lm->config;
   I.counters.pairs += 1;
   I.counters.forwards += 1;
@@ -265,7 +239,7 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
   I.ensure_header();
   const int64_t nh = static_cast<int64_t>(I.header_ids.size());
   const auto& cfg = I.m->lm->config;
-  AutocastScope ac(I.opt.bf16);
+  auto dec = I.decoder();
   size_t r0 = 0;
   while (r0 < I.rows.size()) {
     // Greedy: as many rows as fit the token budget at the padded length.
@@ -334,14 +308,18 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
       past.key.push_back(I.header_kv.key[l].expand({B, -1, -1, -1}));
       past.value.push_back(I.header_kv.value[l].expand({B, -1, -1, -1}));
     }
-    auto hidden = I.m->lm->model->forward(e, pos_t, mask_t, &past, nullptr);  // [B, R, d]
+    auto hidden = dec->model->forward(e, pos_t, mask_t, &past, nullptr);  // [B, R, d]
     const int64_t np = static_cast<int64_t>(I.last_idx.size());
     auto last = torch::from_blob(I.last_idx.data(), {np}, torch::kInt64);
     auto h_last = hidden.view({B * R, cfg.hidden_size}).index_select(0, last);       // [np, d]
-    auto two = I.m->lm->logits_for(h_last, I.no_yes).to(torch::kFloat32);            // [np, 2]
+    auto two = dec->logits_for(h_last, I.no_yes).to(torch::kFloat32);            // [np, 2]
     auto py = torch::softmax(two, 1).select(1, 1).contiguous();
     const float* pp = py.data_ptr<float>();
-    for (int64_t k = 0; k < np; ++k) p[I.out_pair[k]] = pp[k];
+    for (int64_t k = 0; k < np; ++k) {
+      // NaN would compare false against every threshold and silently turn the vetoes off.
+      if (std::isnan(pp[k])) throw FatalError(I.nan_message());
+      p[I.out_pair[k]] = pp[k];
+    }
     I.counters.forwards += 1;
     I.counters.tokens += B * R;
     I.counters.flops += B * R * I.linear_flops + I.attention_flops(B * R, S) + np * 4.0 * cfg.hidden_size +

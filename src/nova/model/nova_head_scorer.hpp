@@ -24,7 +24,7 @@ struct NovaLm;
 
 struct ScorerOptions {
   PromptOptions prompt;
-  bool bf16 = false;        // bf16 autocast (oneDNN on CPU); fp32 is the reference
+  bool bf16 = false;        // score on the bf16 copy of the decoder (weights cast once); fp32 is the reference
   int threads = 0;          // torch intra-op threads; <= 0: all hardware threads
   int max_tokens_per_forward = 6144;  // rows × padded row length budget of one fast forward
   int max_candidates_per_row = 48;    // a track with more candidates gets several rows

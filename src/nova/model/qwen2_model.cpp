@@ -211,6 +211,24 @@ torch::Tensor causal_mask(int64_t batch, int64_t new_tokens, int64_t past_tokens
   return (cols <= rows).unsqueeze(0).expand({batch, new_tokens, past_tokens + new_tokens});
 }
 
+Qwen2ForCausalLM cast_decoder(Qwen2ForCausalLM src, torch::ScalarType dtype) {
+  // An unmerged adapter would be lost: the copy has plain projections (merged ones are already
+  // folded into the weights, so their lora_* tensors are not needed).
+  for (auto& [path, lin] : src->attention_projections())
+    if (lin->has_lora() && !lin->merged()) throw Error("cast_decoder: " + path + " has an unmerged LoRA adapter");
+  torch::NoGradGuard no_grad;
+  Qwen2ForCausalLM dst(src->config);
+  const auto from = src->named_parameters(true);
+  for (auto& item : dst->named_parameters(true)) {
+    const torch::Tensor* s = from.find(item.key());
+    NOVA_ASSERT(s != nullptr);
+    item.value().set_data(s->detach().to(dtype).contiguous());
+    item.value().set_requires_grad(false);
+  }
+  dst->eval();
+  return dst;
+}
+
 double decoder_linear_flops_per_token(const Qwen2Config& c) {
   const double d = c.hidden_size, hd = c.head_dim, H = c.num_attention_heads, kvH = c.num_key_value_heads;
   const double attn = d * H * hd * 2 + d * kvH * hd * 2;  // q, o ; k, v

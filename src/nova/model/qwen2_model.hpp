@@ -116,6 +116,9 @@ torch::Tensor causal_mask(int64_t batch, int64_t new_tokens, int64_t past_tokens
 
 // Matrix-multiply FLOPs of one token through the decoder stack (linear layers only, no LM
 // head, no attention scores): 2 · (number of linear weights).
+// A copy of `src` (same config, eval mode, no gradients) with every parameter converted to
+// `dtype` once — e.g. kBFloat16 for bf16 inference without autocast.
+Qwen2ForCausalLM cast_decoder(Qwen2ForCausalLM src, torch::ScalarType dtype);
 double decoder_linear_flops_per_token(const Qwen2Config& c);
 
 }  // namespace nova::model

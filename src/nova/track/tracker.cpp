@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/track/gating.hpp"
 #include "nova/track/track_mean_scores.hpp"
@@ -119,6 +120,8 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
   try {
     ScoreRequest req{frame_index, track_ptrs_, dets_, &gate_};
     scorer_.score(req, scores_);
+  } catch (const FatalError&) {
+    throw;
   } catch (const std::exception& e) {
     frame_stats_.scorer_failed = true;
     if (run_stats_.first_scorer_error.empty())
@@ -230,6 +233,8 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
   bool predicted_ok = true;
   try {
     scorer_.predict(track_ptrs_, frame.index);
+  } catch (const FatalError&) {
+    throw;
   } catch (const std::exception& e) {
     predicted_ok = false;
     frame_stats_.scorer_failed = true;

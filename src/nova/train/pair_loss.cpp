@@ -29,6 +29,17 @@ class CpuAutocast {
   at::ScalarType prev_dtype_ = at::kBFloat16;
 };
 
+// Autocast paused for the scope: the Geometry Encoder and quality head run a handful of boxes in
+// fp32 (under CPU autocast their LayerNorm would get bf16 activations with fp32 weights, which
+// libtorch 1.13 rejects: "expected scalar type BFloat16 but found Float").
+class AutocastPaused {
+ public:
+  AutocastPaused() : was_(at::autocast::is_cpu_enabled()) { at::autocast::set_cpu_enabled(false); }
+  ~AutocastPaused() { at::autocast::set_cpu_enabled(was_); }
+ private:
+  bool was_;
+};
+
 }  // namespace
 
 PromptBatch make_prompt_batch(const model::NovaLm& m, const std::vector<PairSample>& batch,
@@ -85,7 +96,10 @@ PairLoss pair_loss(model::NovaLm& m, const PromptBatch& b, double quality_weight
   const int64_t d = e.size(2);
   torch::Tensor enc;
   if (b.slot_index.numel() > 0) {
-    enc = m.head->encode(b.features);  // [S, d]
+    {
+      AutocastPaused fp32;
+      enc = m.head->encode(b.features);  // [S, d] f32
+    }
     e = e.reshape({B * T, d}).index_copy(0, b.slot_index, enc.to(e.scalar_type())).view({B, T, d});
   }
   // Causal mask restricted to each row's real tokens: [B, T, T].
@@ -102,6 +116,7 @@ PairLoss pair_loss(model::NovaLm& m, const PromptBatch& b, double quality_weight
   auto no_yes = torch::tensor({int64_t(m.no_id), int64_t(m.yes_id)}, torch::kInt64);
   out.p_yes = torch::softmax(logits.detach().index_select(1, no_yes), 1).select(1, 1);
   if (enc.defined() && (b.candidate_slot >= 0).all().item<bool>()) {
+    AutocastPaused fp32;
     auto q = m.head->quality(enc.index_select(0, b.candidate_slot)).to(torch::kFloat32).view({B});
     out.mse = torch::mse_loss(q, b.iou_target);
   } else {
