@@ -3,8 +3,8 @@
 // steps, --repeats times, from the same seeded scratch model, and prints pairs/s (min / median /
 // max), the FLOPs of one training pair (forward + backward ≈ 3 × forward, counted from the shapes
 // and the mean prompt length), the GFLOP/s reached, and its share of the matmul peak measured in
-// the same run at the same GEMM shapes (torch::mm of [rows, in] × [in, out] for every linear layer
-// of the step, weighted by its FLOPs).
+// the same run at the same GEMM shapes (F::linear of [rows, in] × [out, in]ᵀ for every linear layer
+// of the step, weighted by its FLOPs: gemm_peak.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include <torch/torch.h>
 
 #include "cli.hpp"
+#include "gemm_peak.hpp"
 #include "scoped_temp_dir.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/dataset_format.hpp"
@@ -33,33 +34,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// One GEMM shape of the training step: rows × in times in × out, and how many times per pair.
-struct Gemm {
-  const char* what;
-  int64_t rows, in, out;
-  double per_pair;  // FLOPs of this shape in one pair's forward = per_pair · 2 · in · out
-};
-
-// Best GFLOP/s of torch::mm at [rows, in] × [in, out] (f32, after a warm-up).
-double gemm_gflops(const Gemm& g, int repeats) {
-  torch::NoGradGuard ng;
-  auto a = torch::randn({g.rows, g.in}), b = torch::randn({g.in, g.out});
-  torch::mm(a, b);
-  double best = 0;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = Clock::now();
-    int n = 0;
-    double s = 0;
-    do {  // at least 20 ms per measurement: small shapes are µs each
-      auto c = torch::mm(a, b);
-      ++n;
-      s = seconds_since(t0);
-    } while (s < 0.05);
-    best = std::max(best, 2.0 * g.rows * g.in * g.out * n / s / 1e9);
-  }
-  return best;
-}
 
 int run_bench_train(int argc, char** argv) {
   nova::cli::Args args("bench train",
@@ -123,34 +97,32 @@ int run_bench_train(int argc, char** argv) {
   const int64_t batch = config.scratch_optim.batch;
   const int64_t rows = static_cast<int64_t>(batch * tokens), box_rows = static_cast<int64_t>(batch * boxes);
   const double L = a.num_layers;
-  const std::vector<Gemm> gemms = {
-      {"q/o proj", rows, d, d, 2 * L * tokens},
-      {"k/v proj", rows, d, kv, 2 * L * tokens},
-      {"mlp gate/up", rows, d, a.intermediate_size, 2 * L * tokens},
-      {"mlp down", rows, a.intermediate_size, d, L * tokens},
-      {"encoder 9→1024", box_rows, 9, 1024, boxes},
-      {"encoder 1024→1024", box_rows, 1024, 1024, boxes},
-      {"encoder 1024→d", box_rows, 1024, d, boxes},
-      {"lm head (1 position)", batch, d, lm->lm->config.vocab_size, 1},
+  // count: products per pair, each over one row (FLOPs per pair = count · 2 · in · out).
+  auto per_row = [&](const char* what, int64_t r, int64_t in, int64_t out, double count) {
+    nova::cli::GemmShape g{what, r, in, out, count / static_cast<double>(r)};
+    return g;
   };
-  double forward_flops = 4.0 * L * tokens * tokens * d;  // attention scores and values (causal: an upper bound)
-  double weighted_time = 0;                              // Σ flops_i / peak_i
+  const std::vector<nova::cli::GemmShape> gemms = {
+      per_row("q/o proj", rows, d, d, 2 * L * tokens),
+      per_row("k/v proj", rows, d, kv, 2 * L * tokens),
+      per_row("mlp gate/up", rows, d, a.intermediate_size, 2 * L * tokens),
+      per_row("mlp down", rows, a.intermediate_size, d, L * tokens),
+      per_row("encoder 9→1024", box_rows, 9, 1024, boxes),
+      per_row("encoder 1024→1024", box_rows, 1024, 1024, boxes),
+      per_row("encoder 1024→d", box_rows, 1024, d, boxes),
+      per_row("lm head (1 position)", batch, d, lm->lm->config.vocab_size, 1),
+  };
+  const double attention_flops = 4.0 * L * tokens * tokens * d;  // scores and values (causal: an upper bound)
   std::printf("bench train: preset %s, %zu sequences, %d thread(s); model hidden %lld, %d layers, vocab %lld; "
               "batch %lld; %.1f tokens and %.1f boxes per pair\n",
               preset.path.c_str(), sequences.size(), threads, static_cast<long long>(d), a.num_layers,
               static_cast<long long>(lm->lm->config.vocab_size),
               static_cast<long long>(batch), tokens, boxes);
-  std::printf("GEMM shapes of the step (torch::mm fp32, this run):\n");
-  for (const Gemm& g : gemms) {
-    const double f = g.per_pair * 2.0 * g.in * g.out;
-    const double peak = gemm_gflops(g, 5);
-    forward_flops += f;
-    weighted_time += f / peak;
-    std::printf("  %-22s [%lld x %lld] x [%lld x %lld]  %8.1f GFLOP/s\n", g.what, static_cast<long long>(g.rows),
-                static_cast<long long>(g.in), static_cast<long long>(g.in), static_cast<long long>(g.out), peak);
-  }
+  double forward_flops = attention_flops;
+  for (const auto& g : gemms) forward_flops += g.flops();
+  const double shape_peak =
+      nova::cli::shape_peak_gflops(gemms, torch::kFloat32, "GEMM shapes of the step (F::linear fp32, this run):");
   const double pair_flops = 3.0 * forward_flops;  // forward + backward
-  const double shape_peak = (forward_flops - 4.0 * L * tokens * tokens * d) / weighted_time;
   std::printf("one training pair: %.3f GFLOP (forward + backward); matmul peak at these shapes: %.1f GFLOP/s\n",
               pair_flops / 1e9, shape_peak);
 
@@ -175,9 +147,9 @@ int run_bench_train(int argc, char** argv) {
   }
   std::sort(rates.begin(), rates.end());
   const double median = rates[rates.size() / 2];
-  std::printf("pairs/s min %.1f / median %.1f / max %.1f; median %.1f GFLOP/s = %.1f %% of the peak at the step's "
-              "GEMM shapes\n",
-              rates.front(), median, rates.back(), median * pair_flops / 1e9, 100.0 * median * pair_flops / 1e9 / shape_peak);
+  std::printf("pairs/s min %.1f / median %.1f / max %.1f; median %.1f GFLOP/s = %s\n", rates.front(), median,
+              rates.back(), median * pair_flops / 1e9,
+              nova::cli::share_of_peak(median * pair_flops / 1e9, shape_peak).c_str());
   return 0;
 }
 
