@@ -32,7 +32,7 @@ int run_eval(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--protocol") {
-      if (i + 1 >= argc) throw nova::Error("nova eval: --protocol needs a value <name>");
+      if (i + 1 >= argc) throw nova::Error("--protocol needs a value <name>");
       protocol = argv[++i];
     } else if (a.rfind("--protocol=", 0) == 0) {
       protocol = a.substr(11);
@@ -46,12 +46,12 @@ int run_eval(int argc, char** argv) {
       print_eval_help();
       return 0;
     }
-    throw nova::Error("nova eval: missing --protocol (one of: " + protocol_list() + ")");
+    throw nova::Error("missing --protocol (one of: " + protocol_list() + ")");
   }
   auto& reg = nova::cli::group_registry("eval");
   const auto it = reg.find(protocol);
   if (it == reg.end())
-    throw nova::Error("nova eval: unknown protocol '" + protocol + "' (one of: " + protocol_list() + ")");
+    throw nova::Error("unknown protocol '" + protocol + "' (one of: " + protocol_list() + ")");
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = it->second.run(static_cast<int>(rest.size()), rest.data());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -68,6 +68,13 @@ int run_init(int argc, char** argv) {
   opt_int("intermediate", o.intermediate);
   opt_int("vocab", o.vocab);
   Qwen2Config cfg = model::apply_overrides(model::arch_config(arch), o);
+  // Every flag is checked before the (possibly slow) tokenizer training and allocation.
+  model::InitOptions init;
+  init.seed = static_cast<uint64_t>(args.get_int("seed"));
+  init.init_std = args.get_double("init-std");
+  if (!(init.init_std > 0)) throw Error("--init-std: must be > 0, got " + args.get("init-std"));
+  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" ? "f32" : "bf16");
+  if (dt != "f32" && dt != "bf16") throw Error("--dtype: expected f32 or bf16, got '" + dt + "'");
 
   std::shared_ptr<Tokenizer> tok;
   std::string tok_source;
@@ -87,12 +94,7 @@ int run_init(int argc, char** argv) {
                              std::to_string(tok->vocab_size()));
     cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;  // the embedding covers every token id
   }
-  model::InitOptions init;
-  init.seed = static_cast<uint64_t>(args.get_int("seed"));
-  init.init_std = args.get_double("init-std");
   auto m = model::make_random_nova_lm(cfg, tok, init);
-  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" ? "f32" : "bf16");
-  if (dt != "f32" && dt != "bf16") throw Error("--dtype: expected f32 or bf16, got '" + dt + "'");
   model::write_model_dir(*m, out, dt == "bf16" ? DType::BF16 : DType::F32);
   std::printf("wrote %s: %s, %d layers, hidden %d, heads %d/%d, MLP %d, vocab %d, %s weights\n", out.c_str(),
               arch.c_str(), cfg.num_hidden_layers, cfg.hidden_size, cfg.num_attention_heads, cfg.num_key_value_heads,

@@ -35,7 +35,9 @@ int run_simulate(int argc, char** argv) {
   }
   if (args.has("scenes")) {
     config.scene.scenes = args.get_int("scenes");
-    if (config.scene.scenes < 1) throw nova::Error("--scenes: must be >= 1");
+    // The preset's own bound (sim_config.cpp): beyond it a typo writes gigabytes.
+    if (config.scene.scenes < 1 || config.scene.scenes > 1000000)
+      throw nova::Error("--scenes: must be between 1 and 1000000, got " + std::to_string(config.scene.scenes));
   }
   const std::string format = args.get("format");
   const bool quiet = args.get_flag("quiet");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "report_targets.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/data/v2x_dataset.hpp"
@@ -33,7 +34,7 @@ nova::DatasetPreset preset_or_default(const nova::cli::Args& args, const std::st
 nova::ScoreSummation summation_of(const std::string& v) {
   if (v == "sequential") return nova::ScoreSummation::Sequential;
   if (v == "compensated") return nova::ScoreSummation::Compensated;
-  throw nova::Error("nova eval: --score-sum must be sequential or compensated, not '" + v + "'");
+  throw nova::Error("--score-sum must be sequential or compensated, not '" + v + "'");
 }
 
 void add_report_options(nova::cli::Args& args) {
@@ -79,6 +80,7 @@ int run_kitti(int argc, char** argv) {
       .option("config", "FILE", "dataset preset (class split, optional eval: section)", "configs/kitti.yaml");
   add_report_options(args);
   if (!args.parse(argc, argv)) return 0;
+  nova::cli::check_report_targets(args);
   const nova::ClassSplit kitti_split({"car", "pedestrian", "cyclist"},
                                      {{"van", "car"}, {"truck", "car"}, {"tram", "car"}, {"person_sitting", "pedestrian"}},
                                      {"car", "cyclist"}, {"pedestrian"});
@@ -86,7 +88,7 @@ int run_kitti(int argc, char** argv) {
   nova::KittiEvalOptions opt;
   read_kitti_eval_section(preset, opt);
   if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
-  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("nova eval: --iou must lie in (0, 1]");
+  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
   opt.per_sequence = !args.get_flag("no-per-sequence");
   opt.summation = summation_of(args.get("score-sum"));
   // Read (and validate) every input first, so bad input gets exactly one line of error.
@@ -174,6 +176,7 @@ int run_v2x(int argc, char** argv) {
       .option("config", "FILE", "dataset preset (classes and Base/Novel split)", "configs/v2x.yaml");
   add_report_options(args);
   if (!args.parse(argc, argv)) return 0;
+  nova::cli::check_report_targets(args);
   const nova::ClassSplit spd_split(
       {"car", "van", "pedestrian", "motorcyclist", "bus", "truck", "cyclist", "tricyclist"},
       {{"person_sitting", "pedestrian"}}, {"car", "van", "pedestrian", "motorcyclist"},
@@ -181,7 +184,7 @@ int run_v2x(int argc, char** argv) {
   const nova::DatasetPreset preset = preset_or_default(args, "configs/v2x.yaml", spd_split);
   nova::LidarEvalOptions opt;
   opt.iou_threshold = args.get_double("iou");
-  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("nova eval: --iou must lie in (0, 1]");
+  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
   opt.per_sequence = !args.get_flag("no-per-sequence");
   opt.summation = summation_of(args.get("score-sum"));
   const auto gt = read_v2x_ground_truth(args.get("gt"), preset.split);

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "report_targets.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/data/preset.hpp"
@@ -44,6 +45,7 @@ int run_eval_nuscenes(int argc, char** argv) {
       .option("plots", "DIR", "write MOTAR / MOTA / MOTP vs recall curves per class as SVG files")
       .flag("no-per-scene", "skip the per-scene breakdown");
   if (!args.parse(argc, argv)) return 0;
+  nova::cli::check_report_targets(args);
   if (args.get("dataset") != "nuscenes")
     throw nova::Error("--dataset " + args.get("dataset") + ": the nuscenes protocol evaluates nuScenes data only");
 

@@ -149,7 +149,7 @@ TEST(JsonSequence, ErrorsNameFileAndField) {
             std::string::npos);
   EXPECT_NE(error_of(R"({"format":"nova.results","version":1})").find("format: expected 'nova.sequence'"), std::string::npos);
   EXPECT_NE(error_of(R"({"format":"nova.sequence","version":2})").find("version: unsupported version 2"), std::string::npos);
-  EXPECT_NE(error_of("{not json").find("invalid JSON"), std::string::npos);
+  EXPECT_NE(error_of("{not json").find("malformed JSON"), std::string::npos);
   const std::string e = error_of("[]");
   EXPECT_EQ(e.find('\n'), std::string::npos);
   EXPECT_NE(e.find("nova_json_"), std::string::npos);  // names the file

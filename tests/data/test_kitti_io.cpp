@@ -215,6 +215,38 @@ TEST(KittiDataset, SeqmapNameThatWouldLeaveTheOutputFolderFails) {
   EXPECT_NE(msg.find("seqmap.txt:2: sequence name '../escape': contains a path separator"), std::string::npos) << msg;
 }
 
+// Issue 14 finding 7: listed twice, a sequence was tracked and evaluated twice.
+TEST(KittiDataset, ASequenceListedTwiceInTheSeqmapFails) {
+  TempDir d;
+  const std::string p = d.write("seqmap.txt", "0000 empty 000000 000003\n0001 empty 000000 000002\n0000 empty 000000 000003\n");
+  EXPECT_EQ(expect_error([&] { read_seqmap(p); }), p + ":3: sequence '0000' is listed twice");
+}
+
+// Issue 14 finding 4: one row with frame 100000000 made `nova track` allocate > 3.2 GB.
+TEST(KittiDetections, AFrameNumberBeyondTheBoundIsAnErrorNotAnAllocation) {
+  TempDir d;
+  const auto calib = read_kitti_calib(d.write("calib.txt", kCalib));
+  std::vector<Frame> frames;
+  const auto p = d.write("det.txt", "100000000,2,1,2,3,4,0.5,1.5,1.6,4,0,1.5,10,0,0\n");
+  EXPECT_EQ(expect_error([&] { read_kitti_detections(p, calib, kitti_split(), frames); }),
+            p + ":1: field 'frame': 100000000 exceeds the largest supported frame index 1000000");
+  EXPECT_TRUE(frames.empty());
+  const std::string seqmap = d.write("seqmap.txt", "0000 empty 000000 10000000\n");
+  EXPECT_EQ(expect_error([&] { read_seqmap(seqmap); }),
+            seqmap + ":1: field 'num_frames': 10000000 exceeds the largest supported frame index 1000000");
+}
+
+// Issue 14 finding 7: a directory where a detection file should be was read as "no detections".
+TEST(KittiDetections, ADirectoryInPlaceOfTheFileIsAnError) {
+  TempDir d;
+  const auto calib = read_kitti_calib(d.write("calib.txt", kCalib));
+  std::vector<Frame> frames;
+  fs::create_directories(d.path() / "det.txt");
+  const std::string p = (d.path() / "det.txt").string();
+  EXPECT_EQ(expect_error([&] { read_kitti_detections(p, calib, kitti_split(), frames); }),
+            p + ": is a directory, expected a file");
+}
+
 TEST(KittiFormat, ResultNamesThatWouldLeaveTheOutputFolderWriteNothing) {
   TempDir d;
   d.write("data/calib/0000.txt", kCalib);

@@ -206,8 +206,14 @@ TEST(Qwen2, BadCheckpointsAreOneLineErrors) {
     auto bytes = serialize_safetensors(ts, {});
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   };
+  // The shapes config.json implies for the key tensors are checked before the decoder is built.
   rewrite("model.layers.0.self_attn.q_proj.weight", DType::F32, {32, 31});
-  expect_error("model.layers.0.self_attn.q_proj.weight: shape [32, 31] does not match the model's [32, 32]");
+  expect_error("config.json: the config implies model.layers.0.self_attn.q_proj.weight [32, 32], but " +
+               (dir / "model.safetensors").string() + " holds [32, 31]");
+  // Any other tensor's shape when it is loaded.
+  save_qwen2(m, dir.string(), DType::F32);
+  rewrite("model.layers.1.self_attn.o_proj.weight", DType::F32, {32, 31});
+  expect_error("model.layers.1.self_attn.o_proj.weight: shape [32, 31] does not match the model's [32, 32]");
   save_qwen2(m, dir.string(), DType::F32);
   rewrite("model.norm.weight", DType::I32, {32});
   expect_error("model.norm.weight: dtype I32 not accepted");

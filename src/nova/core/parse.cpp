@@ -8,11 +8,24 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "nova/core/error.hpp"
 
 namespace nova {
+
+namespace {
+// A field as quoted in an error: at most 60 bytes (a 10 MB field is not echoed), control bytes
+// shown as '?', so an error stays one short line.
+std::string shown_field(std::string_view text) {
+  constexpr size_t kMax = 60;
+  std::string out;
+  for (const char c : text.substr(0, kMax)) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+  if (text.size() > kMax) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+}  // namespace
 
 std::vector<std::string_view> split_fields(std::string_view line, std::string_view delims, bool collapse) {
   std::vector<std::string_view> out;
@@ -37,10 +50,11 @@ double parse_finite(std::string_view text, const FieldContext& ctx, std::string_
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (s.empty() || end == begin || *end != '\0')
-    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not a number: '" + s + "'");
+  // The whole field must be the number: strtod stops at a NUL byte inside it too.
+  if (s.empty() || end == begin || end != begin + s.size())
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not a number: '" + shown_field(s) + "'");
   if (!std::isfinite(v))
-    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not finite: '" + s + "'");
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not finite: '" + shown_field(s) + "'");
   return v;
 }
 
@@ -50,13 +64,27 @@ long parse_int(std::string_view text, const FieldContext& ctx, std::string_view 
   const auto* last = text.data() + text.size();
   if (first != last && *first == '+') ++first;
   auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec == std::errc::result_out_of_range && ptr == last)
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': integer out of range: '" +
+                                           shown_field(text) + "'");
   if (text.empty() || ec != std::errc() || ptr != last)
-    throw error_at(ctx.path, ctx.line,
-                   "field '" + std::string(field) + "': not an integer: '" + std::string(text) + "'");
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not an integer: '" + shown_field(text) + "'");
   return v;
 }
 
+int parse_frame_index(std::string_view text, const FieldContext& ctx, std::string_view field) {
+  const long v = parse_int(text, ctx, field);
+  if (v < 0) throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': negative: " + std::to_string(v));
+  if (v > kMaxFrameIndex)
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': " + std::to_string(v) +
+                                           " exceeds the largest supported frame index " + std::to_string(kMaxFrameIndex));
+  return static_cast<int>(v);
+}
+
 std::string read_text_file(const std::string& path) {
+  // A directory opens as an empty stream on Linux: say so instead of reading "no rows".
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open file");
   std::ostringstream ss;
@@ -74,13 +102,26 @@ std::vector<std::string> read_lines(const std::string& path) {
     if (end == std::string::npos) end = text.size();
     size_t stop = end;
     if (stop > start && text[stop - 1] == '\r') --stop;
+    // A NUL byte would silently end a field early in every C parser below.
+    if (std::string_view(text).substr(start, stop - start).find('\0') != std::string_view::npos)
+      throw error_at(path, static_cast<long>(lines.size()) + 1, "contains a NUL byte (not a text file?)");
     lines.emplace_back(text.substr(start, stop - start));
     start = end + 1;
   }
   return lines;
 }
 
+void require_replaceable_output(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return;  // absent: fine
+  if (S_ISLNK(st.st_mode))
+    throw Error(path + ": is a symbolic link; refusing to replace it with the output (give the real path)");
+  if (!S_ISREG(st.st_mode))
+    throw Error(path + ": exists and is not a regular file (a device, directory or socket); refusing to replace it");
+}
+
 void write_file_atomic(const std::string& path, std::string_view content) {
+  require_replaceable_output(path);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "nova/core/error.hpp"
+#include "nova/core/output_folder.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/strict_json.hpp"
 
 namespace nova {
 namespace fs = std::filesystem;
@@ -87,14 +89,7 @@ void check_header(const json& doc, const std::string& format, const Where& w) {
   if (v != 1) w.at("version").fail("unsupported version " + std::to_string(v));
 }
 
-json parse_file(const std::string& path) {
-  const std::string s = read_text_file(path);
-  try {
-    return json::parse(s);
-  } catch (const json::parse_error& e) {
-    throw Error(path + ": invalid JSON at byte " + std::to_string(e.byte));
-  }
-}
+json parse_file(const std::string& path) { return parse_json_strict(read_text_file(path), path); }
 
 const std::string& label_of(const Detection& d) { return d.raw_label.empty() ? d.label : d.raw_label; }
 
@@ -424,10 +419,9 @@ class JsonFormat : public DatasetFormat {
     std::vector<std::pair<std::string, std::string>> files;
     for (const auto& r : results) {
       require_file_name(r.name, "results: sequence name");
-      files.emplace_back((fs::path(out_dir) / (r.name + ".json")).string(), format_json_results(r));
+      files.emplace_back(r.name + ".json", format_json_results(r));
     }
-    fs::create_directories(out_dir);
-    for (const auto& [p, text] : files) write_file_atomic(p, text);
+    write_folder_atomic(out_dir, files);  // all sequences or none
   }
 };
 

@@ -23,9 +23,11 @@ std::vector<SeqmapEntry> read_seqmap(const std::string& path) {
     // The name becomes OUT/<name>.txt: it must not leave the output folder.
     if (const std::string p = file_name_problem(e.name); !p.empty())
       throw error_at(path, n + 1, "sequence name '" + e.name.substr(0, 80) + "': " + p);
-    e.start_frame = static_cast<int>(parse_int(f[2], ctx, "start_frame"));
-    e.num_frames = static_cast<int>(parse_int(f[3], ctx, "num_frames"));
-    if (e.start_frame < 0 || e.num_frames < 0) throw error_at(path, n + 1, "negative frame count");
+    e.start_frame = parse_frame_index(f[2], ctx, "start_frame");
+    e.num_frames = parse_frame_index(f[3], ctx, "num_frames");
+    // Listed twice, a sequence would be tracked and evaluated twice.
+    for (const auto& seen : out)
+      if (seen.name == e.name) throw error_at(path, n + 1, "sequence '" + e.name + "' is listed twice");
     out.push_back(e);
   }
   if (out.empty()) throw Error(path + ": seqmap lists no sequences");
@@ -50,7 +52,7 @@ std::vector<std::vector<GtObject>> read_kitti_labels(const std::string& path, co
     if (f.size() != 17 && f.size() != 18)
       throw error_at(path, n + 1, "expected 17 fields, got " + std::to_string(f.size()));
     GtObject g;
-    g.frame = static_cast<int>(parse_int(f[0], ctx, "frame"));
+    g.frame = parse_frame_index(f[0], ctx, "frame");
     g.track_id = static_cast<int>(parse_int(f[1], ctx, "track_id"));
     g.type = std::string(f[2]);
     if (!is_kitti_type(g.type)) throw error_at(path, n + 1, "field 'type': unknown class name '" + g.type + "'");
@@ -88,7 +90,7 @@ void read_kitti_detections(const std::string& path, const KittiCalib& calib, con
     const FieldContext ctx{path, static_cast<long>(n + 1)};
     if (f.size() != 15) throw error_at(path, n + 1, "expected 15 fields, got " + std::to_string(f.size()));
     Detection d;
-    d.frame = static_cast<int>(parse_int(f[0], ctx, "frame"));
+    d.frame = parse_frame_index(f[0], ctx, "frame");
     if (d.frame < 0) throw error_at(path, n + 1, "field 'frame': negative");
     const long type = parse_int(f[1], ctx, "type");
     switch (type) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "nova/core/error.hpp"
+#include "nova/core/output_folder.hpp"
 #include "nova/core/parse.hpp"
 
 namespace nova {
@@ -54,10 +55,9 @@ class KittiFormat : public DatasetFormat {
     for (const auto& res : results) require_file_name(res.name, "results: sequence name");
     for (const auto& res : results) {
       const KittiCalib calib = read_kitti_calib((fs::path(data_dir) / "calib" / (res.name + ".txt")).string());
-      files.emplace_back((fs::path(out_dir) / (res.name + ".txt")).string(), format_kitti_results(to_kitti_rows(res, calib)));
+      files.emplace_back(res.name + ".txt", format_kitti_results(to_kitti_rows(res, calib)));
     }
-    fs::create_directories(out_dir);
-    for (const auto& [path, text] : files) write_file_atomic(path, text);
+    write_folder_atomic(out_dir, files);  // all sequences or none
   }
 };
 

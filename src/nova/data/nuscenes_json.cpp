@@ -4,6 +4,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/strict_json.hpp"
 
 namespace nova::nujson {
 
@@ -37,13 +38,7 @@ std::string replace_non_finite_literals(const std::string& in) {
 }
 
 json parse_file(const std::string& path) {
-  const std::string text = replace_non_finite_literals(read_text_file(path));
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message is one line: "[json.exception.parse_error.101] parse error at line …".
-    throw Error(path + ": malformed JSON: " + e.what());
-  }
+  return parse_json_strict(replace_non_finite_literals(read_text_file(path)), path);
 }
 
 const json& member(const json& obj, const char* key, const Where& w) {

@@ -13,7 +13,7 @@ namespace nova::nujson {
 
 using nlohmann::json;
 
-// Parses a whole file; malformed JSON → "path: malformed JSON: <parser message>".
+// Parses a whole file; malformed JSON or a duplicate key → "path: ..." (strict_json.hpp).
 json parse_file(const std::string& path);
 
 // Where a value sits: file plus a field path such as "results.<token>[3]" or "record 12".

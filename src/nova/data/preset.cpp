@@ -1,8 +1,10 @@
 #include "nova/data/preset.hpp"
 
 #include <map>
+#include <set>
 
 #include "nova/core/error.hpp"
+#include "nova/core/parse.hpp"
 
 namespace nova {
 
@@ -45,16 +47,40 @@ template void read_optional<std::vector<std::string>>(const YAML::Node&, const s
                                                       std::vector<std::string>&, const std::string&,
                                                       const std::string&);
 
+namespace {
+// yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a preset that
+// sets `tracker:` twice would run with half of what it says. Line numbers are 1-based.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& where) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(complex key)";
+      const std::string at = where.empty() ? key : where + "." + key;
+      if (!seen.insert(key).second)
+        throw error_at(path, kv.first.Mark().line + 1, "duplicate key '" + at + "'");
+      reject_duplicate_keys(kv.second, path, at);
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) reject_duplicate_keys(node[i], path, where + "[" + std::to_string(i) + "]");
+  }
+}
+}  // namespace
+
 DatasetPreset load_preset(const std::string& path) {
   DatasetPreset p;
   p.path = path;
+  std::string text;
   try {
-    p.root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot open preset");
+    text = read_text_file(path);  // names the path for a missing file or a directory
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (the preset)");
+  }
+  try {
+    p.root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw error_at(path, e.mark.line + 1, std::string("YAML: ") + e.msg);
   }
+  reject_duplicate_keys(p.root, path, "");
   if (!p.root || !p.root.IsMap()) throw Error(path + ": preset must be a YAML mapping");
   check_known_keys(p.root, path, "",
                    {"dataset", "classes", "aliases", "base", "novel", "tracker", "kinematic", "lm", "eval", "sim",

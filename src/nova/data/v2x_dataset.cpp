@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "nova/core/error.hpp"
+#include "nova/core/output_folder.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/strict_json.hpp"
 
 namespace nova {
 namespace fs = std::filesystem;
@@ -61,14 +63,7 @@ std::string text(const json& j, const Where& w) {
   w.fail("expected a string");
 }
 
-json parse_file(const std::string& path) {
-  const std::string s = read_text_file(path);
-  try {
-    return json::parse(s);
-  } catch (const json::parse_error& e) {
-    throw Error(path + ": invalid JSON at byte " + std::to_string(e.byte));
-  }
-}
+json parse_file(const std::string& path) { return parse_json_strict(read_text_file(path), path); }
 
 bool all_digits(const std::string& s) {
   return !s.empty() && s.size() < 10 && std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
@@ -395,12 +390,11 @@ class V2xFormat : public DatasetFormat {
         const std::string& fid = it->second[t].frame_id;
         require_file_name(fid, "results: frame id");
         static const std::vector<TrackedObject> none;
-        files.emplace_back((fs::path(out_dir) / r.name / (fid + ".json")).string(),
+        files.emplace_back((fs::path(r.name) / (fid + ".json")).string(),
                            format_v2x_results(t < r.frames.size() ? r.frames[t] : none, fid));
       }
     }
-    for (const auto& r : results) fs::create_directories(fs::path(out_dir) / r.name);
-    for (const auto& [p, text] : files) write_file_atomic(p, text);
+    write_folder_atomic(out_dir, files);  // all sequences or none
   }
 };
 

@@ -19,8 +19,10 @@ std::string lower(std::string_view s) {
 
 int parse_integral(std::string_view text, const FieldContext& ctx, std::string_view field) {
   const double v = parse_finite(text, ctx, field);
-  if (v != std::trunc(v) || std::abs(v) > 1e9)
-    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not an integer: '" + std::string(text) + "'");
+  if (v != std::trunc(v))
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not an integer: '" + std::string(text.substr(0, 60)) + "'");
+  if (std::abs(v) > 1e9)
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': out of range: '" + std::string(text.substr(0, 60)) + "'");
   return static_cast<int>(v);
 }
 
@@ -42,6 +44,10 @@ std::vector<KittiTrackingRow> read_kitti_tracking_file(const std::string& path, 
     r.line = line;
     r.frame = parse_integral(f[0], ctx, "frame");
     if (r.frame < 0) throw error_at(path, line, "field 'frame': negative");
+    // The evaluator sizes its frame list by the largest frame: bound it (parse.hpp).
+    if (r.frame > kMaxFrameIndex)
+      throw error_at(path, line, "field 'frame': " + std::to_string(r.frame) + " exceeds the largest supported frame index " +
+                                     std::to_string(kMaxFrameIndex));
     r.track_id = parse_integral(f[1], ctx, "track_id");
     r.type = lower(f[2]);
     bool known = false;

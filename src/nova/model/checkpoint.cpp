@@ -1,9 +1,11 @@
 #include "nova/model/checkpoint.hpp"
 
 #include <filesystem>
+#include <map>
 
 #include "nova/core/error.hpp"
 #include "nova/model/hf_config.hpp"
+#include "nova/model/safetensors.hpp"
 #include "nova/model/torch_util.hpp"
 
 namespace nova::model {
@@ -64,12 +66,52 @@ void save_parameters(torch::nn::Module& module, const std::string& path, DType d
   write_safetensors(path, out, metadata);
 }
 
+namespace {
+// config.json against the checkpoint's own tensor shapes, before the decoder is allocated: a
+// config saying hidden_size 8192 over a small checkpoint once allocated 1.8 GB first.
+void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<std::string>& files,
+                                     const std::string& config_path) {
+  const std::map<std::string, std::vector<int64_t>> expected = {
+      {"model.embed_tokens.weight", {c.vocab_size, c.hidden_size}},
+      {"model.layers.0.self_attn.q_proj.weight", {int64_t(c.num_attention_heads) * c.head_dim, c.hidden_size}},
+      {"model.layers.0.self_attn.k_proj.weight", {int64_t(c.num_key_value_heads) * c.head_dim, c.hidden_size}},
+      {"model.layers.0.mlp.gate_proj.weight", {c.intermediate_size, c.hidden_size}},
+  };
+  auto shape_text = [](const std::vector<int64_t>& s) {
+    std::string t = "[";
+    for (size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
+    return t + "]";
+  };
+  const std::string last_layer = "model.layers." + std::to_string(c.num_hidden_layers - 1) + ".";
+  const std::string past_last = "model.layers." + std::to_string(c.num_hidden_layers) + ".";
+  bool has_last = false;
+  for (const auto& path : files) {
+    const SafetensorsFile f = SafetensorsFile::open(path);
+    for (const auto& t : f.tensors()) {
+      if (auto it = expected.find(t.name); it != expected.end() && t.shape != it->second)
+        throw Error(config_path + ": the config implies " + t.name + " " + shape_text(it->second) + ", but " + path +
+                    " holds " + shape_text(t.shape));
+      has_last = has_last || t.name.rfind(last_layer, 0) == 0;
+      if (t.name.rfind(past_last, 0) == 0)
+        throw Error(config_path + ": num_hidden_layers is " + std::to_string(c.num_hidden_layers) + ", but " + path +
+                    " holds " + t.name);
+    }
+  }
+  if (!has_last)
+    throw Error(config_path + ": num_hidden_layers is " + std::to_string(c.num_hidden_layers) +
+                ", but the checkpoint has no tensor of layer " + std::to_string(c.num_hidden_layers - 1));
+}
+}  // namespace
+
 Qwen2ForCausalLM load_qwen2(const std::string& dir) {
-  const Qwen2Config cfg = read_qwen2_config((std::filesystem::path(dir) / "config.json").string());
+  const std::string config_path = (std::filesystem::path(dir) / "config.json").string();
+  const Qwen2Config cfg = read_qwen2_config(config_path);
+  const std::vector<std::string> files = resolve_checkpoint_files(dir);
+  check_config_matches_checkpoint(cfg, files, config_path);
   Qwen2ForCausalLM m(cfg);
   LoadOptions opt;
   opt.may_be_missing = [](const std::string&) { return false; };
-  load_parameters(*m, resolve_checkpoint_files(dir), opt);
+  load_parameters(*m, files, opt);
   m->eval();
   return m;
 }

@@ -1,6 +1,9 @@
 #include "nova/model/hf_config.hpp"
 
+#include <unistd.h>
+
 #include <climits>
+#include <cstdio>
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -54,6 +57,10 @@ void validate_qwen2_config(const Qwen2Config& c, const std::string& where) {
   if (c.vocab_size <= 0 || c.hidden_size <= 0 || c.intermediate_size <= 0 || c.num_hidden_layers <= 0 ||
       c.num_attention_heads <= 0 || c.num_key_value_heads <= 0 || c.head_dim <= 0 || c.max_position_embeddings <= 0)
     throw bad("sizes, layer and head counts must be positive");
+  if (c.vocab_size > kMaxVocab || c.hidden_size > kMaxWidth || c.intermediate_size > kMaxWidth ||
+      c.num_hidden_layers > kMaxLayers || c.num_attention_heads > kMaxWidth || c.head_dim > kMaxWidth)
+    throw bad("a size is beyond what any decoder uses (vocab <= " + std::to_string(kMaxVocab) + ", widths <= " +
+              std::to_string(kMaxWidth) + ", layers <= " + std::to_string(kMaxLayers) + ")");
   if (c.num_attention_heads % c.num_key_value_heads != 0)
     throw bad("field 'num_key_value_heads': " + std::to_string(c.num_key_value_heads) + " does not divide num_attention_heads " +
               std::to_string(c.num_attention_heads));
@@ -62,6 +69,24 @@ void validate_qwen2_config(const Qwen2Config& c, const std::string& where) {
   if (!(c.rms_norm_eps > 0)) throw bad("field 'rms_norm_eps': must be > 0");
   if (!known_dtype(c.torch_dtype))
     throw bad("field 'torch_dtype': '" + c.torch_dtype + "' is not one of float32, bfloat16, float16");
+  // The decoder is built in fp32 before any weight is read: refuse, before allocating, a shape
+  // whose parameters would not fit this machine's memory (a hostile or mistyped config.json).
+  const double bytes = 4.0 * qwen2_parameter_count(c);
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && bytes > memory) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the decoder would need %.1f GB for its fp32 parameters, more than the %.1f GB of "
+                  "memory of this machine", bytes / 1e9, memory / 1e9);
+    throw bad(buf);
+  }
+}
+
+double qwen2_parameter_count(const Qwen2Config& c) {
+  const double d = c.hidden_size, q = double(c.num_attention_heads) * c.head_dim,
+               kv = double(c.num_key_value_heads) * c.head_dim, V = c.vocab_size;
+  const double attention = d * q + 2 * d * kv + q * d + (c.attention_bias ? q + 2 * kv : 0);
+  const double layer = attention + 3.0 * d * c.intermediate_size + 2 * d;
+  return V * d * (c.tie_word_embeddings ? 1 : 2) + c.num_hidden_layers * layer + d;
 }
 
 Qwen2Config parse_qwen2_config(const std::string& json_text, const std::string& where) {

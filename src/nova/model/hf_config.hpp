@@ -35,8 +35,12 @@ Qwen2Config read_qwen2_config(const std::string& config_json_path);
 Qwen2Config parse_qwen2_config(const std::string& json_text, const std::string& where);
 
 // Throws nova::Error "where: ..." when the values are inconsistent (non-positive sizes, heads not
-// dividing, odd head_dim for RoPE, non-positive θ or ε, unknown dtype).
+// dividing, odd head_dim for RoPE, non-positive θ or ε, unknown dtype) or when the fp32
+// parameters would not fit the machine's physical memory (checked before anything is allocated).
 void validate_qwen2_config(const Qwen2Config& c, const std::string& where);
+
+// Parameters of the decoder the config describes (embeddings, LM head when untied, every layer).
+double qwen2_parameter_count(const Qwen2Config& c);
 
 // HF-style config.json with model_type "qwen2", architectures ["Qwen2ForCausalLM"] (atomic).
 void write_qwen2_config(const std::string& path, const Qwen2Config&);

@@ -68,6 +68,7 @@ Qwen2Config apply_overrides(Qwen2Config c, const ShapeOverrides& o) {
                 std::to_string(c.num_key_value_heads));
   c.head_dim = c.hidden_size / c.num_attention_heads;
   if (c.head_dim % 2) throw Error("--hidden / --heads must be even (rotary embedding), got " + std::to_string(c.head_dim));
+  validate_qwen2_config(c, "model shape");  // incl. the memory budget, before anything is allocated
   return c;
 }
 

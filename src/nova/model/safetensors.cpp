@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "nova/core/error.hpp"
+#include "nova/core/parse.hpp"
 #include "nova/model/json_util.hpp"
 
 namespace nova {
@@ -330,6 +331,7 @@ std::string serialize_safetensors(const std::vector<TensorToWrite>& tensors, con
 void write_safetensors(const std::string& path, const std::vector<TensorToWrite>& tensors,
                        const std::map<std::string, std::string>& metadata) {
   const std::string header = build_header(tensors, metadata, path);  // validates before touching the disk
+  require_replaceable_output(path);
   // Streamed rather than assembled in memory: checkpoints can be gigabytes.
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

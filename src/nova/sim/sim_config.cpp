@@ -184,7 +184,9 @@ SimConfig load_sim_config(const DatasetPreset& preset) {
   sc.frame_rate_hz = number(s, "frame_rate_hz", sc.frame_rate_hz, c, 0.1, 1000);
   if (s["objects"]) {
     const auto v = as<std::vector<int>>(s["objects"], c, "objects");
-    if (v.size() != 2 || v[0] < 0 || v[1] < v[0]) c.fail("objects", "expected [min, max] with 0 <= min <= max");
+    // Objects per scene are simulated and held at once: bounded as nuScenes bounds boxes per sample.
+    if (v.size() != 2 || v[0] < 0 || v[1] < v[0] || v[1] > 500)
+      c.fail("objects", "expected [min, max] with 0 <= min <= max <= 500");
     sc.objects_min = v[0];
     sc.objects_max = v[1];
   }
