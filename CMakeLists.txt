@@ -13,6 +13,12 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 option(NOVA_WITH_TORCH "Build the language-model scorer, model and training (needs libtorch)" ON)
 option(NOVA_BUILD_TESTS "Build the unit tests" ON)
 option(NOVA_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+# A sanitizer build of everything, e.g. -DNOVA_SANITIZE=address,undefined (README: "Sanitizer build").
+set(NOVA_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list for every target (empty: none)")
+if(NOVA_SANITIZE)
+  add_compile_options(-fsanitize=${NOVA_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=${NOVA_SANITIZE})
+endif()
 
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -21,3 +21,21 @@ foreach(t fuzz_safetensors fuzz_tokenizer)
   target_compile_options(${t} PRIVATE ${fuzz_flags})
   target_link_options(${t} PRIVATE ${fuzz_flags})
 endforeach()
+
+# The dataset readers (fuzz_readers.cpp, one executable per reader): the torch-free core, data and
+# eval sources compiled once with the fuzzing flags.
+file(GLOB fuzz_reader_srcs ${CMAKE_SOURCE_DIR}/src/nova/core/*.cpp ${CMAKE_SOURCE_DIR}/src/nova/data/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/nova/eval/kitti_tracking_file.cpp)
+add_library(nova_fuzz_readers STATIC ${fuzz_reader_srcs})
+target_include_directories(nova_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(nova_fuzz_readers PUBLIC yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_options(nova_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1)
+foreach(reader KITTI_DETECTIONS KITTI_LABELS KITTI_CALIB KITTI_SEQMAP KITTI_TRACKING_FILE NUSCENES_SUBMISSION
+        NUSCENES_TABLES V2X PRESET)
+  string(TOLOWER ${reader} name)
+  add_executable(fuzz_${name} fuzz_readers.cpp)
+  target_compile_definitions(fuzz_${name} PRIVATE NOVA_FUZZ_${reader}=1)
+  target_link_libraries(fuzz_${name} PRIVATE nova_fuzz_readers)
+  target_compile_options(fuzz_${name} PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_${name} PRIVATE ${fuzz_flags})
+endforeach()

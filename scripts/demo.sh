@@ -30,7 +30,7 @@ echo "[demo] evaluating (KITTI protocol, 3D IoU 0.25)"
 echo "[demo] kinematic, lm and oracle on the same detections (sAMOTA / MOTA / IDS / FRAG / HOTA)"
 mkdir -p "$OUT/compare"
 for S in kinematic lm oracle; do
-  "$NOVA" track --config configs/kitti.yaml --data "$OUT/data" --detector sim_ov --scorer "$S" --quiet \
+  "$NOVA" track --config configs/kitti.yaml --data "$OUT/data" --detector sim_ov --scorer "$S" \
     --out "$OUT/compare/$S" 2> "$OUT/compare/$S.log" || { cat "$OUT/compare/$S.log"; exit 1; }
   "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$OUT/data" --results "$OUT/compare/$S" \
     --no-per-sequence > "$OUT/compare/$S.txt" 2> /dev/null
@@ -50,7 +50,7 @@ grep -h "changed" "$OUT/compare/lm.log" | sed 's/^# /[demo] /'
 echo "[demo] open-vocabulary scenes, nuScenes layout (configs/sim/nuscenes.yaml, seed 7): kinematic, lm, oracle (AMOTA / MOTA / IDS / HOTA)"
 "$NOVA" simulate --preset configs/sim/nuscenes.yaml --format nuscenes --out "$OUT/ov/data" --seed 7 --scenes 4 --quiet
 for S in kinematic lm oracle; do
-  "$NOVA" track --config configs/nuscenes.yaml --data "$OUT/ov/data" --detector sim_ov --scorer "$S" --quiet \
+  "$NOVA" track --config configs/nuscenes.yaml --data "$OUT/ov/data" --detector sim_ov --scorer "$S" \
     --out "$OUT/ov/$S" 2> "$OUT/ov/$S.log" || { cat "$OUT/ov/$S.log"; exit 1; }
   "$NOVA" eval --protocol nuscenes --config configs/nuscenes.yaml --gt "$OUT/ov/data" --version v1.0-trainval \
     --eval-set all --results "$OUT/ov/$S/tracking_submission.json" > "$OUT/ov/$S.txt" 2> /dev/null

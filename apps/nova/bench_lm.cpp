@@ -66,6 +66,9 @@ Frame make_frame(int n_tracks, int n_dets, uint32_t seed) {
   return f;
 }
 
+// How far bf16 scoring may move p(Yes) from fp32 (docs/design.md §2.3; tests/model/test_fastpath.cpp).
+constexpr double kBf16Tolerance = 0.05;
+
 struct PathTiming {
   double pairs_per_s = 0, gflops = 0;
 };
@@ -80,7 +83,8 @@ std::vector<cli::GemmShape> decoder_gemms(const Qwen2Config& c, int64_t rows) {
 }
 
 void bench_model(const std::string& title, std::shared_ptr<model::NovaLm> m, const ClassSplit& split, const Frame& f,
-                 int threads, const std::vector<bool>& precisions, double min_seconds, size_t per_pair_max) {
+                 int threads, const std::vector<bool>& precisions, double min_seconds, size_t per_pair_max,
+                 int max_candidates_per_row) {
   const auto& c = m->lm->config;
   std::printf("\n(%s) %d layers, hidden %d, heads %d/%d, MLP %d, vocab %d — %zu tracks x %zu detections = %zu pairs\n",
               title.c_str(), c.num_hidden_layers, c.hidden_size, c.num_attention_heads, c.num_key_value_heads,
@@ -93,10 +97,12 @@ void bench_model(const std::string& title, std::shared_ptr<model::NovaLm> m, con
   for (size_t i = 0; i < f.pairs.size(); i += step) subset.push_back(i);
   if (subset.size() < f.pairs.size())
     std::printf("  per-pair path timed on %zu of the %zu pairs (every %zu-th)\n", subset.size(), f.pairs.size(), step);
+  std::vector<float> fp32_fast;  // the fp32 fast path's p, to state bf16's deviation from it
   for (bool bf16 : precisions) {
     model::ScorerOptions opt;
     opt.threads = threads;
     opt.bf16 = bf16;
+    if (max_candidates_per_row > 0) opt.max_candidates_per_row = max_candidates_per_row;
     model::NovaPairScorer s(m, split, opt);
     std::vector<float> fast, ref(f.pairs.size());
     s.score_batch(hs, f.detections, f.pairs, fast);  // warm-up (header KV, bf16 weight cache)
@@ -145,6 +151,13 @@ void bench_model(const std::string& title, std::shared_ptr<model::NovaLm> m, con
                 static_cast<long long>(fast_rows), fast_tokens, fast_forwards);
     std::printf("       fast / per-pair = %.2fx ; max |p_fast - p_pair| = %.2g\n",
                 batched.pairs_per_s / per_pair.pairs_per_s, worst);
+    if (!bf16) fp32_fast = fast;
+    if (bf16 && fp32_fast.size() == fast.size()) {
+      double dev = 0;
+      for (size_t i = 0; i < fast.size(); ++i) dev = std::max(dev, double(std::abs(fast[i] - fp32_fast[i])));
+      std::printf("       bf16 vs fp32: max |p_bf16 - p_fp32| = %.2g over %zu pairs (tolerance %.2g, docs/design.md §2.3)\n",
+                  dev, fast.size(), kBf16Tolerance);
+    }
   }
 }
 
@@ -188,6 +201,7 @@ int run_bench_lm(int argc, char** argv) {
       .option("precision", "P", "fp32, bf16 or both", "both")
       .option("seconds", "S", "minimum timing per path", "0.5")
       .option("per-pair-max", "N", "time the per-pair path on at most N of the frame's pairs", "24")
+      .option("max-candidates-per-row", "N", "fast path: candidates sharing one history row (0 = the scorer's default)", "0")
       .flag("skip-large", "only the tiny shape");
   if (!args.parse(argc, argv)) return 0;
   const DatasetPreset preset = load_preset(args.get("config"));
@@ -208,11 +222,13 @@ int run_bench_lm(int argc, char** argv) {
     if (args.has("model")) big = model::NovaLm::load(args.get("model"));
     else big = random_model_in_dir("qwen2.5-0.5b", preset.split, args.get_int("layers"), tmp / "qwen");
     bench_model(args.has("model") ? args.get("model") : "a: Qwen2.5-0.5B shape, random", big, preset.split,
-                make_frame(args.get_int("tracks"), args.get_int("detections"), 1), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")));
+                make_frame(args.get_int("tracks"), args.get_int("detections"), 1), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")),
+                args.get_int("max-candidates-per-row"));
   }
   auto tiny = random_model_in_dir("tiny", preset.split, 0, tmp / "tiny");
   bench_model("b: tiny shape, random", tiny, preset.split,
-              make_frame(args.get_int("tiny-tracks"), args.get_int("tiny-detections"), 2), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")));
+              make_frame(args.get_int("tiny-tracks"), args.get_int("tiny-detections"), 2), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")),
+                args.get_int("max-candidates-per-row"));
   return 0;
 }
 

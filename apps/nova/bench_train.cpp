@@ -45,7 +45,8 @@ int run_bench_train(int argc, char** argv) {
       .option("detector", "NAME", "detector (default: train.detector)")
       .option("steps", "N", "optimiser steps per run", "40")
       .option("repeats", "N", "runs (min / median / max reported)", "3")
-      .option("threads", "N", "torch threads", "1");
+      .option("threads", "N", "torch threads", "1")
+      .flag("bf16", "train under bf16 autocast (the peak is then measured in bf16)");
   if (!args.parse(argc, argv)) return 0;
   const int steps = args.get_int("steps"), repeats = args.get_int("repeats"), threads = args.get_int("threads");
   if (steps < 1 || steps > 100000) throw nova::Error("--steps must be in [1, 100000]");
@@ -120,8 +121,10 @@ int run_bench_train(int argc, char** argv) {
               static_cast<long long>(batch), tokens, boxes);
   double forward_flops = attention_flops;
   for (const auto& g : gemms) forward_flops += g.flops();
-  const double shape_peak =
-      nova::cli::shape_peak_gflops(gemms, torch::kFloat32, "GEMM shapes of the step (F::linear fp32, this run):");
+  const bool bf16 = args.get_flag("bf16");
+  const double shape_peak = nova::cli::shape_peak_gflops(
+      gemms, bf16 ? torch::kBFloat16 : torch::kFloat32,
+      std::string("GEMM shapes of the step (F::linear ") + (bf16 ? "bf16" : "fp32") + ", this run):");
   const double pair_flops = 3.0 * forward_flops;  // forward + backward
   std::printf("one training pair: %.3f GFLOP (forward + backward); matmul peak at these shapes: %.1f GFLOP/s\n",
               pair_flops / 1e9, shape_peak);
@@ -134,6 +137,7 @@ int run_bench_train(int argc, char** argv) {
     opt.out_dir = (work / ("run" + std::to_string(r + 1))).string();
     opt.method = nova::train::TrainMethod::Full;
     opt.threads = threads;
+    opt.bf16 = bf16;
     opt.progress = false;
     opt.max_steps = r < 0 ? std::min(steps, 5) : steps;
     opt.export_model = false;

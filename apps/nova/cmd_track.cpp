@@ -27,7 +27,7 @@ int run_track(int argc, char** argv) {
       .option("scorer-opt", "K=V,...", "extra scorer options")
       .option("sequences", "A,B,...", "track only these sequences (scenes) of the dataset")
       .option("pair-log", "CSV", "write every pair the LM was asked about on the kinematic prior (with both p's)")
-      .flag("quiet", "no per-sequence progress");
+      .flag("quiet", "print nothing but errors and warnings (no config, progress or summary)");
   if (!args.parse(argc, argv)) return 0;
 
   const nova::DatasetPreset preset = nova::load_preset(args.get("config"));
@@ -56,19 +56,21 @@ int run_track(int argc, char** argv) {
   if (setup.gt_tie) nova::tie_sequences_to_gt(sequences, *setup.gt_tie);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
 
-  std::fprintf(stderr, "# nova track: preset %s, dataset %s, scorer %s\n# effective config:\n%s%s",
-               preset.path.c_str(), format_name.c_str(), args.get("scorer").c_str(),
-               nova::format_tracker_config(setup.tracker).c_str(), setup.description.c_str());
-  // Scorers with their own calibrated thresholds replace tracker.yes_threshold per class.
-  std::string own;
-  for (const auto& label : preset.split.classes())
-    if (auto thr = setup.scorer->yes_threshold(label)) own += " " + label + " " + std::to_string(*thr);
-  if (!own.empty()) std::fprintf(stderr, "# match thresholds (p_yes) from the scorer, replacing yes_threshold:%s\n", own.c_str());
-
+  const bool quiet = args.get_flag("quiet");
+  if (!quiet) {
+    std::fprintf(stderr, "# nova track: preset %s, dataset %s, scorer %s\n# effective config:\n%s%s",
+                 preset.path.c_str(), format_name.c_str(), args.get("scorer").c_str(),
+                 nova::format_tracker_config(setup.tracker).c_str(), setup.description.c_str());
+    // Scorers with their own calibrated thresholds replace tracker.yes_threshold per class.
+    std::string own;
+    for (const auto& label : preset.split.classes())
+      if (auto thr = setup.scorer->yes_threshold(label)) own += " " + label + " " + std::to_string(*thr);
+    if (!own.empty())
+      std::fprintf(stderr, "# match thresholds (p_yes) from the scorer, replacing yes_threshold:%s\n", own.c_str());
+  }
 
   nova::Tracker tracker(setup.tracker, *setup.scorer);
   std::vector<nova::SequenceResult> results;
-  const bool quiet = args.get_flag("quiet");
   double track_s = 0;
   long frames = 0;
   for (const nova::Sequence& seq : sequences) {
@@ -87,14 +89,15 @@ int run_track(int argc, char** argv) {
   if (rs.scorer_failures > 0)
     std::fprintf(stderr, "nova track: warning: the scorer failed on %ld frames (first: %s); their tracks were left unmatched\n",
                  rs.scorer_failures, rs.first_scorer_error.c_str());
-  if (const std::string summary = setup.scorer->run_summary(); !summary.empty())
+  if (const std::string summary = setup.scorer->run_summary(); !summary.empty() && !quiet)
     std::fprintf(stderr, "# %s\n", summary.c_str());
-  if (const std::string changed = nova::changed_associations_line(args.get("scorer"), rs); !changed.empty())
+  if (const std::string changed = nova::changed_associations_line(args.get("scorer"), rs); !changed.empty() && !quiet)
     std::fprintf(stderr, "# %s\n", changed.c_str());
   format->write_results(args.get("out"), args.get("data"), results);
   if (args.has("pair-log"))
     nova::write_file_atomic(args.get("pair-log"), nova::PriorFusedScorer::pair_log_header() + fused->pair_log());
-  std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
+  if (!quiet)
+    std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
                sequences.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());
   return 0;
 }

@@ -99,6 +99,21 @@ ClearMotEvaluator::ClearMotEvaluator(std::vector<ClearMotSequence> sequences, Cl
       matched_ever_[s][f].assign(fr.preds.size(), 0);
     }
   }
+  slots_.resize(seqs_.size());
+  for (size_t s = 0; s < seqs_.size(); ++s) {
+    std::unordered_map<int, int> pred_slot, gt_slot;
+    auto slot = [](std::unordered_map<int, int>& m, int id) { return m.emplace(id, static_cast<int>(m.size())).first->second; };
+    Slots& sl = slots_[s];
+    for (const auto& fr : seqs_[s].frames) {
+      sl.pred.emplace_back();
+      for (const auto& p : fr.preds) sl.pred.back().push_back(slot(pred_slot, p.track_id));
+      sl.gt.emplace_back();
+      for (const auto& g : fr.gt) sl.gt.back().push_back(slot(gt_slot, g.track_id));
+    }
+    for (const auto& p : seqs_[s].unevaluated) sl.unevaluated.push_back(slot(pred_slot, p.track_id));
+    sl.n_pred = static_cast<int>(pred_slot.size());
+    sl.n_gt = static_cast<int>(gt_slot.size());
+  }
 }
 
 ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
@@ -114,26 +129,33 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
   std::vector<double> cost;
   std::vector<char> gt_matched;
   std::vector<int> gt_tracker;
+  std::vector<std::vector<double>> acc;  // per pred slot: its boxes' scores in file order
+  std::vector<double> mean;              // per pred slot
+  std::vector<Trajectory> trajectories;  // per GT slot
   for (size_t s = 0; s < seqs_.size(); ++s) {
     ClearMotSequence& seq = seqs_[s];
+    const Slots& sl = slots_[s];
     far_frames += seq.far_frames;
 
     // Track-mean scores, summed in file order like the reference (frames, then rows), and
     // written back into every box so that the next pass averages the averages.
-    std::unordered_map<int, std::vector<double>> acc;
-    auto add = [&](const ClearMotPred& p) { acc[p.track_id].push_back(p.score); };
-    for (const auto& fr : seq.frames)
-      for (const auto& p : fr.preds) add(p);
-    for (const auto& p : seq.unevaluated) add(p);
-    std::unordered_map<int, double> mean;
-    mean.reserve(acc.size());
-    for (const auto& [id, v] : acc)
-      mean[id] = python_float_sum(v, opt_.summation) / static_cast<double>(v.size());
-    for (auto& fr : seq.frames)
-      for (auto& p : fr.preds) p.score = mean[p.track_id];
-    for (auto& p : seq.unevaluated) p.score = mean[p.track_id];
+    acc.resize(sl.n_pred);
+    for (auto& v : acc) v.clear();
+    for (size_t f = 0; f < seq.frames.size(); ++f)
+      for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) acc[sl.pred[f][k]].push_back(seq.frames[f].preds[k].score);
+    for (size_t k = 0; k < seq.unevaluated.size(); ++k) acc[sl.unevaluated[k]].push_back(seq.unevaluated[k].score);
+    mean.assign(sl.n_pred, 0.0);
+    for (int i = 0; i < sl.n_pred; ++i)
+      mean[i] = python_float_sum(acc[i], opt_.summation) / static_cast<double>(acc[i].size());
+    for (size_t f = 0; f < seq.frames.size(); ++f)
+      for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) seq.frames[f].preds[k].score = mean[sl.pred[f][k]];
+    for (size_t k = 0; k < seq.unevaluated.size(); ++k) seq.unevaluated[k].score = mean[sl.unevaluated[k]];
 
-    std::unordered_map<int, Trajectory> trajectories;
+    trajectories.resize(sl.n_gt);
+    for (auto& t : trajectories) {
+      t.ids.clear();
+      t.ignored.clear();
+    }
     for (size_t f = 0; f < seq.frames.size(); ++f) {
       const ClearMotFrame& fr = seq.frames[f];
       auto& matched_ever = matched_ever_[s][f];
@@ -183,7 +205,7 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
       long ignored_fn = 0, ignored_tp = 0;
       for (int i = 0; i < n_g; ++i) {
         const ClearMotGt& g = fr.gt[i];
-        Trajectory& t = trajectories[g.track_id];
+        Trajectory& t = trajectories[sl.gt[f][i]];
         t.ids.push_back(gt_matched[i] ? gt_tracker[i] : -1);
         t.ignored.push_back(g.ignored ? 1 : 0);
         if (!g.ignored) continue;
@@ -198,8 +220,8 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
       out.ifn += ignored_fn;
       out.fp += n_t - n_matched - n_ignored_pred;
     }
-    out.n_gt_trajectories += static_cast<long>(trajectories.size());
-    for (const auto& [id, t] : trajectories) count_trajectory(t, tc);
+    out.n_gt_trajectories += sl.n_gt;
+    for (const auto& t : trajectories) count_trajectory(t, tc);
   }
 
   out.ids = tc.ids;

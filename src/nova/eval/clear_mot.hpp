@@ -83,6 +83,14 @@ class ClearMotEvaluator {
   ClearMotOptions opt_;
   std::vector<std::vector<std::vector<char>>> matched_ever_;  // [seq][frame][pred]
   std::vector<double> tp_scores_;
+  // Dense track slots per sequence (ids in order of first appearance), made once, so that each of
+  // the ~40 passes indexes vectors instead of hashing track ids.
+  struct Slots {
+    std::vector<std::vector<int>> pred, gt;  // [frame][k] → slot
+    std::vector<int> unevaluated;            // [k] → pred slot
+    int n_pred = 0, n_gt = 0;
+  };
+  std::vector<Slots> slots_;
 };
 
 // The reference's threshold selection: TP scores sorted descending, the score nearest each

@@ -1,0 +1,114 @@
+// libFuzzer targets for nova's dataset readers, one executable per reader (NOVA_FUZZ_TARGET picks
+// it, fuzz/CMakeLists.txt). The input is written to a file and read by the real reader, as a user's
+// file would be: it must be accepted or rejected with nova::Error — never crash, hang, abort,
+// read out of bounds or allocate past libFuzzer's RSS limit (2 GB).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "nova/core/error.hpp"
+#include "nova/data/class_split.hpp"
+#include "nova/data/kitti_calib.hpp"
+#include "nova/data/kitti_dataset.hpp"
+#include "nova/data/nuscenes_db.hpp"
+#include "nova/data/nuscenes_results.hpp"
+#include "nova/data/preset.hpp"
+#include "nova/data/v2x_dataset.hpp"
+#include "nova/eval/kitti_tracking_file.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path& scratch() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("nova_fuzz_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string put(const std::string& name, const uint8_t* data, size_t size) {
+  const fs::path p = scratch() / name;
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return p.string();
+}
+
+const nova::ClassSplit& split() {
+  static const nova::ClassSplit s({"car", "pedestrian", "cyclist"},
+                                  {{"van", "car"}, {"truck", "car"}, {"person_sitting", "pedestrian"}},
+                                  {"car", "cyclist"}, {"pedestrian"});
+  return s;
+}
+
+// A valid calibration (KITTI sequence 0000's), for the readers that convert camera boxes.
+const nova::KittiCalib& calib() {
+  static const nova::KittiCalib c = [] {
+    const std::string text =
+        "P0: 7.215377e+02 0 6.095593e+02 0 0 7.215377e+02 1.728540e+02 0 0 0 1 0\n"
+        "P1: 7.215377e+02 0 6.095593e+02 -3.875744e+02 0 7.215377e+02 1.728540e+02 0 0 0 1 0\n"
+        "P2: 7.215377e+02 0 6.095593e+02 4.485728e+01 0 7.215377e+02 1.728540e+02 2.163791e-01 0 0 1 2.745884e-03\n"
+        "P3: 7.215377e+02 0 6.095593e+02 -3.395242e+02 0 7.215377e+02 1.728540e+02 2.199936e+00 0 0 1 2.729905e-03\n"
+        "R0_rect: 9.999239e-01 9.837760e-03 -7.445048e-03 -9.869795e-03 9.999421e-01 -4.278459e-03 7.402527e-03 "
+        "4.351614e-03 9.999631e-01\n"
+        "Tr_velo_to_cam: 7.533745e-03 -9.999714e-01 -6.166020e-04 -4.069766e-03 1.480249e-02 7.280733e-04 "
+        "-9.998902e-01 -7.631618e-02 9.998621e-01 7.523790e-03 1.480755e-02 -2.717806e-01\n"
+        "Tr_imu_to_velo: 9.999976e-01 7.553071e-04 -2.035826e-03 -8.086759e-01 -7.854027e-04 9.998898e-01 "
+        "-1.482298e-02 3.195559e-01 2.024406e-03 1.482454e-02 9.998881e-01 -7.997231e-01\n";
+    const fs::path p = scratch() / "calib_ok.txt";
+    std::ofstream(p) << text;
+    return nova::read_kitti_calib(p.string());
+  }();
+  return c;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+#if defined(NOVA_FUZZ_KITTI_DETECTIONS)
+    std::vector<nova::Frame> frames(10);
+    nova::read_kitti_detections(put("det.txt", data, size), calib(), split(), frames);
+#elif defined(NOVA_FUZZ_KITTI_LABELS)
+    nova::read_kitti_labels(put("label.txt", data, size), calib(), split(), 10);
+#elif defined(NOVA_FUZZ_KITTI_CALIB)
+    nova::read_kitti_calib(put("calib.txt", data, size));
+#elif defined(NOVA_FUZZ_KITTI_SEQMAP)
+    nova::read_seqmap(put("seqmap.txt", data, size));
+#elif defined(NOVA_FUZZ_KITTI_TRACKING_FILE)
+    nova::read_kitti_tracking_file(put("res.txt", data, size), size % 2 ? nova::KittiFileKind::Results
+                                                                         : nova::KittiFileKind::GroundTruth);
+#elif defined(NOVA_FUZZ_NUSCENES_SUBMISSION)
+    nova::read_nuscenes_tracking(put("submission.json", data, size));
+#elif defined(NOVA_FUZZ_NUSCENES_TABLES)
+    // A database whose every table is the input: each table's reader sees the same bytes.
+    static const char* tables[] = {"scene", "sample", "sample_data", "sample_annotation", "instance", "category",
+                                   "attribute", "ego_pose", "calibrated_sensor", "sensor", "visibility", "log", "map"};
+    for (const char* t : tables) put(std::string("db/v1.0-mini/") + t + ".json", data, size);
+    nova::read_nuscenes_database((scratch() / "db").string(), "v1.0-mini");
+#elif defined(NOVA_FUZZ_V2X)
+    const std::string p = put("v2x.json", data, size);
+    if (size % 3 == 0) nova::read_v2x_data_info(p);
+    else if (size % 3 == 1) {
+      std::map<std::string, int> named_ids;
+      nova::read_v2x_labels(p, split(), 0, named_ids);
+    }
+    else nova::read_v2x_detections(p, split(), 0);
+#elif defined(NOVA_FUZZ_PRESET)
+    nova::load_preset(put("preset.yaml", data, size));
+#else
+#error "define one NOVA_FUZZ_* target"
+#endif
+  } catch (const nova::Error&) {
+    // Rejected input: the expected outcome for almost every mutation.
+  }
+  return 0;
+}
