@@ -80,7 +80,8 @@ lm:
   model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
   hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
   geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
-  bf16: false                # fp32 reference; true = bf16 autocast (oneDNN)
+  bf16: true                 # score on the decoder's bf16 copy (weights cast once, oneDNN): 165 vs 134..148
+                             # frames/s; out-of-fold metrics equal to fp32's (docs/crossval.md); false = fp32
   threads: 1                 # torch threads (0 = all cores): the tiny model gains little from a 2nd thread,
                              # and spinning OpenMP threads collapse (~1 frame/s) when the cores are shared
   max_tokens_per_forward: 6144
