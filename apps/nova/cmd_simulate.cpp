@@ -3,6 +3,7 @@
 // Scenes are generated and written one at a time, so memory does not grow with --scenes
 // (except for nuScenes, whose tables are single files).
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 
 #include <yaml-cpp/yaml.h>
@@ -22,8 +23,18 @@ int run_simulate(int argc, char** argv) {
       .option("seed", "N", "random seed (default: the preset's sim.seed)")
       .option("scenes", "N", "number of scenes (default: the preset's sim.scenes)")
       .option("format", "NAME", "output layout: kitti, v2x, json, nuscenes", "json")
+      .flag("overwrite", "delete what --out holds first (by default a non-empty --out is an error)")
       .flag("quiet", "no progress output");
   if (!args.parse(argc, argv)) return 0;
+  // Over an existing dataset the new seqmap would list the new scenes while the old sequence
+  // files stayed beside them, orphaned, without a word.
+  const std::filesystem::path out_dir = args.get("out");
+  std::error_code ec;
+  if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
+    if (!args.get_flag("overwrite"))
+      throw nova::Error(out_dir.string() + ": already holds files (a previous dataset?); choose an empty or new --out, "
+                        "or --overwrite to delete them first");
+  }
 
   const nova::DatasetPreset preset = nova::load_preset(args.get("preset"));
   nova::sim::SimConfig config = nova::sim::load_sim_config(preset);
@@ -44,6 +55,7 @@ int run_simulate(int argc, char** argv) {
   // The sink checks that the preset can be written in this format before anything is printed
   // or written, so a bad combination is one error line.
   const auto t0 = std::chrono::steady_clock::now();
+  if (args.get_flag("overwrite")) std::filesystem::remove_all(out_dir);
   auto sink = nova::sim::make_scene_sink(format, args.get("out"), config, preset);
   if (!quiet) {
     YAML::Emitter e;

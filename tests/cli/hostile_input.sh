@@ -89,4 +89,14 @@ check det_frame "field 'frame': 100000000 exceeds the largest supported frame in
 variant det_huge "head -c 1000000 /dev/zero | tr '\\0' 'x' > big && { printf '0,2,1,2,3,4,0.5,1.5,1.6,4,0,1.5,'; cat big; printf ',0,0\\n'; } >> '$det' && rm big"
 check det_huge "field" \
   "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/det_huge" --detector sim_ov --out "$T/out_det_huge"
+# Finding 9: simulating over an existing dataset would orphan its old sequence files.
+mkdir -p "$T/out_existing"; echo old > "$T/out_existing/0000.txt"
+err=$("$NOVA" simulate --preset "$SRC/configs/sim/kitti_demo.yaml" --format kitti --scenes 1 --out "$T/out_existing" 2>&1 >/dev/null)
+if [ $? -eq 2 ] && printf '%s' "$err" | grep -qF "already holds files" && [ "$(cat "$T/out_existing/0000.txt")" = old ]; then
+  echo "ok   simulate_existing: $err"
+else
+  echo "FAIL simulate_existing: $err"; fail=1
+fi
+"$NOVA" simulate --preset "$SRC/configs/sim/kitti_demo.yaml" --format kitti --scenes 1 --out "$T/out_existing" --overwrite --quiet > /dev/null \
+  && [ -f "$T/out_existing/seqmap.txt" ] && [ "$(wc -l < "$T/out_existing/seqmap.txt")" -eq 1 ] || { echo "FAIL simulate --overwrite"; fail=1; }
 exit $fail
