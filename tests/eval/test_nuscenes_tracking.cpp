@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "nova/core/error.hpp"
 #include "nova/eval/nuscenes_tracking.hpp"
 
 namespace nova {
@@ -35,6 +36,19 @@ int first_index_with_recall_at_most(const NuClassResult& r, double level) {
   for (size_t i = 0; i < r.curve.size(); ++i)
     if (r.curve[i].recall_hypo <= level) return static_cast<int>(i);
   return -1;
+}
+
+// Issue 14 finding 6: the duplicate-id error named neither the sample nor the id.
+TEST(NuScenesTracking, AnIdTwiceInOneSampleIsNamed) {
+  NuTrackingScene s = single_scene();
+  s.pred[2].push_back(box("ta", 0.5, 0));
+  try {
+    evaluate_tracking_class({s}, "car");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "nuScenes: scene 'scene-1', sample 2 (timestamp 2): tracking id 'ta' appears twice in one "
+                           "sample (class car)");
+  }
 }
 
 TEST(NuScenesTracking, DevkitGtSubmission) {

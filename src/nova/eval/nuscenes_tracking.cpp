@@ -464,9 +464,17 @@ NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes
           f.similarity[i * p.size() + j] =
               std::max(0.0, 1.0 - devkit_center_distance(g[i]->translation, p[j]->translation) / cfg.dist_th_tp);
       // HOTA ids must be unique per frame; a duplicated id in one frame is left to the first box.
-      if (std::set<int>(f.gt_ids.begin(), f.gt_ids.end()).size() != f.gt_ids.size() ||
-          std::set<int>(f.pred_ids.begin(), f.pred_ids.end()).size() != f.pred_ids.size())
-        throw Error("nuScenes: scene '" + s.name + "': a tracking_id appears twice in one sample (class " + cls + ")");
+      // The error names the scene, the sample (its index and timestamp), the id and its side.
+      auto check_unique = [&](const std::vector<const NuTrackingBox*>& boxes, const char* side) {
+        std::set<std::string> seen;
+        for (const auto* b : boxes)
+          if (!seen.insert(b->tracking_id).second)
+            throw Error("nuScenes: scene '" + s.name + "', sample " + std::to_string(t) + " (timestamp " +
+                        std::to_string(s.timestamps[t]) + "): " + side + " id '" + b->tracking_id.substr(0, 64) +
+                        "' appears twice in one sample (class " + cls + ")");
+      };
+      check_unique(g, "ground-truth instance");
+      check_unique(p, "tracking");
       frames.push_back(std::move(f));
     }
     hota_input.push_back(std::move(frames));
