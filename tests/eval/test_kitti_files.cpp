@@ -77,6 +77,20 @@ TEST(KittiFiles, FractionalFrame) {
             ":1: field 'frame': not an integer: '0.5'");
 }
 
+// Found by fuzz_kitti_tracking_file: int(float(x)) of -1e128 was an undefined cast.
+TEST(KittiFiles, TruncationOrOcclusionOutOfIntRange) {
+  EXPECT_EQ(error_of("0 1 Car -1e128 0 -1.5 300 150 400 250 1.5 1.6 4.0 0 1.5 15 0 1\n"),
+            ":1: field 'truncated': out of range: '-1e128'");
+  EXPECT_EQ(error_of("0 1 Car 0 1e300 -1.5 300 150 400 250 1.5 1.6 4.0 0 1.5 15 0 1\n"),
+            ":1: field 'occluded': out of range: '1e300'");
+}
+
+// Frames size the evaluator's frame list: bounded (core/parse.hpp kMaxFrameIndex).
+TEST(KittiFiles, FrameBeyondTheBound) {
+  EXPECT_EQ(error_of("100000000 1 Car 0 0 -1.5 300 150 400 250 1.5 1.6 4.0 0 1.5 15 0 1\n"),
+            ":1: field 'frame': 100000000 exceeds the largest supported frame index 1000000");
+}
+
 TEST(KittiFiles, SeqmapNamingAMissingLabelFile) {
   const fs::path root = fs::temp_directory_path() / ("nova_kitti_missing_" + std::to_string(::getpid()));
   fs::create_directories(root / "label_02");

@@ -3,12 +3,23 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 
 namespace nova {
 namespace fs = std::filesystem;
+
+namespace {
+// parse_int within int's range: a 64-bit id is an error, not silently cut to 32 bits.
+int int_field(std::string_view text, const FieldContext& ctx, std::string_view field) {
+  const long v = parse_int(text, ctx, field);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': out of range: " + std::to_string(v));
+  return static_cast<int>(v);
+}
+}  // namespace
 
 std::vector<SeqmapEntry> read_seqmap(const std::string& path) {
   std::vector<SeqmapEntry> out;
@@ -53,12 +64,12 @@ std::vector<std::vector<GtObject>> read_kitti_labels(const std::string& path, co
       throw error_at(path, n + 1, "expected 17 fields, got " + std::to_string(f.size()));
     GtObject g;
     g.frame = parse_frame_index(f[0], ctx, "frame");
-    g.track_id = static_cast<int>(parse_int(f[1], ctx, "track_id"));
+    g.track_id = int_field(f[1], ctx, "track_id");
     g.type = std::string(f[2]);
     if (!is_kitti_type(g.type)) throw error_at(path, n + 1, "field 'type': unknown class name '" + g.type + "'");
     if (g.frame < 0) throw error_at(path, n + 1, "field 'frame': negative");
     g.truncation = parse_finite(f[3], ctx, "truncated");
-    g.occlusion = static_cast<int>(parse_int(f[4], ctx, "occluded"));
+    g.occlusion = int_field(f[4], ctx, "occluded");
     g.alpha = parse_finite(f[5], ctx, "alpha");
     g.box2d = {parse_finite(f[6], ctx, "x1"), parse_finite(f[7], ctx, "y1"), parse_finite(f[8], ctx, "x2"),
                parse_finite(f[9], ctx, "y2")};

@@ -26,6 +26,15 @@ int parse_integral(std::string_view text, const FieldContext& ctx, std::string_v
   return static_cast<int>(v);
 }
 
+// int(float(x)), as the reference reads truncation and occlusion; out of int's range is an error
+// (found by fuzz_kitti_tracking_file: -1e128 made the cast undefined).
+int truncated_int(std::string_view text, const FieldContext& ctx, std::string_view field) {
+  const double v = std::trunc(parse_finite(text, ctx, field));
+  if (std::abs(v) > 1e9)
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': out of range: '" + std::string(text.substr(0, 60)) + "'");
+  return static_cast<int>(v);
+}
+
 }  // namespace
 
 std::vector<KittiTrackingRow> read_kitti_tracking_file(const std::string& path, KittiFileKind kind) {
@@ -54,8 +63,8 @@ std::vector<KittiTrackingRow> read_kitti_tracking_file(const std::string& path, 
     for (const char* t : kKittiTypes) known = known || r.type == t;
     if (!known) throw error_at(path, line, "field 'type': unknown class name '" + std::string(f[2]) + "'");
     // int(float(x)) truncates toward zero, as the reference reads these two fields.
-    r.truncation = static_cast<int>(std::trunc(parse_finite(f[3], ctx, "truncated")));
-    r.occlusion = static_cast<int>(std::trunc(parse_finite(f[4], ctx, "occluded")));
+    r.truncation = truncated_int(f[3], ctx, "truncated");
+    r.occlusion = truncated_int(f[4], ctx, "occluded");
     r.alpha = parse_finite(f[5], ctx, "alpha");
     r.box2d = {parse_finite(f[6], ctx, "x1"), parse_finite(f[7], ctx, "y1"), parse_finite(f[8], ctx, "x2"),
                parse_finite(f[9], ctx, "y2")};
