@@ -24,3 +24,9 @@ TEST(StrictJson, MalformedJsonNamesTheByte) {
   EXPECT_EQ(nova::testing::error_of([] { parse_json_strict(R"({"a": 1,)", "f.json"); }),
             "f.json: malformed JSON at byte 9");
 }
+
+// Found by fuzz_nuscenes_submission: a number beyond double escaped as nlohmann's out_of_range.
+TEST(StrictJson, ANumberBeyondDoubleIsMalformedJsonNotAnEscapedException) {
+  const std::string e = nova::testing::error_of([] { parse_json_strict(R"({"a": 1e999})", "f.json"); });
+  EXPECT_EQ(e.rfind("f.json: malformed JSON", 0), 0u) << e;
+}

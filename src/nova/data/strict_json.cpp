@@ -27,6 +27,9 @@ nlohmann::json parse_json_strict(std::string_view text, const std::string& path)
     out = json::parse(text.begin(), text.end(), cb);
   } catch (const json::parse_error& e) {
     throw Error(path + ": malformed JSON at byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {
+    // e.g. out_of_range for a number literal beyond double (found by fuzz_nuscenes_submission).
+    throw Error(path + ": malformed JSON: " + std::string(e.what()).substr(0, 120));
   }
   if (!duplicate.empty()) {
     const std::string shown = duplicate.size() > 60 ? duplicate.substr(0, 60) + "..." : duplicate;
