@@ -30,12 +30,14 @@ check too_many_folds "--folds 4 is more than the 3 sequences" \
   "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 4 --scorers kinematic --out "$T/out_too_many_folds"
 check unknown_scorer "unknown scorer 'oracel'" \
   "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorers kinematic,oracel --out "$T/out_unknown_scorer"
-check model_split "was trained with Base [car, cyclist] / Novel [pedestrian], but $SRC/configs/nuscenes.yaml has Base" \
-  "$NOVA" track --config "$SRC/configs/nuscenes.yaml" --data "$T/nus" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_model_split"
-sed 's/geometry_frame: absolute/geometry_frame: track_relative/' "$SRC/configs/kitti.yaml" > "$T/relative.yaml"
-sed -i "s#model: models/nova-tiny-kitti#model: $SRC/models/nova-tiny-kitti#" "$T/relative.yaml"
-check model_frame "uses the absolute geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
-  "$NOVA" track --config "$T/relative.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --out "$T/out_model_frame"
+if "$NOVA" version | grep -q "language-model scorer: built"; then  # the LM cases need libtorch
+  check model_split "was trained with Base [car, cyclist] / Novel [pedestrian], but $SRC/configs/nuscenes.yaml has Base" \
+    "$NOVA" track --config "$SRC/configs/nuscenes.yaml" --data "$T/nus" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_model_split"
+  sed 's/geometry_frame: absolute/geometry_frame: track_relative/' "$SRC/configs/kitti.yaml" > "$T/relative.yaml"
+  sed -i "s#model: models/nova-tiny-kitti#model: $SRC/models/nova-tiny-kitti#" "$T/relative.yaml"
+  check model_frame "uses the absolute geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
+    "$NOVA" track --config "$T/relative.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --out "$T/out_model_frame"
+fi
 sed 's/fp_classes: {car: 3, pedestrian: 2, truck: 1, bicycle: 1}/fp_classes: {car: 3, pedestrain: 2, truck: 1, bicycle: 1}/' \
   "$SRC/configs/sim/nuscenes.yaml" > "$T/sim_bad.yaml"
 check sim_unknown_class "detector.fp_classes.pedestrain: not a class of sim.classes" \
