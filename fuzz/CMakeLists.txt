@@ -36,6 +36,7 @@ foreach(reader KITTI_DETECTIONS KITTI_LABELS KITTI_CALIB KITTI_SEQMAP KITTI_TRAC
   add_executable(fuzz_${name} fuzz_readers.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE NOVA_FUZZ_${reader}=1)
   target_link_libraries(fuzz_${name} PRIVATE nova_fuzz_readers)
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # kitti_calib_fixture.hpp
   target_compile_options(fuzz_${name} PRIVATE ${fuzz_flags})
   target_link_options(fuzz_${name} PRIVATE ${fuzz_flags})
 endforeach()

@@ -212,6 +212,8 @@ int run_bench_lm(int argc, char** argv) {
   if (prec == "bf16" || prec == "both") precisions.push_back(true);
   if (precisions.empty()) throw Error("--precision: expected fp32, bf16 or both, got '" + prec + "'");
   const double min_s = args.get_double("seconds");
+  const size_t per_pair_max = static_cast<size_t>(args.get_int("per-pair-max"));
+  const int max_candidates_per_row = args.get_int("max-candidates-per-row");
 
   std::printf("threads: %d\n", threads);
 
@@ -222,13 +224,13 @@ int run_bench_lm(int argc, char** argv) {
     if (args.has("model")) big = model::NovaLm::load(args.get("model"));
     else big = random_model_in_dir("qwen2.5-0.5b", preset.split, args.get_int("layers"), tmp / "qwen");
     bench_model(args.has("model") ? args.get("model") : "a: Qwen2.5-0.5B shape, random", big, preset.split,
-                make_frame(args.get_int("tracks"), args.get_int("detections"), 1), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")),
-                args.get_int("max-candidates-per-row"));
+                make_frame(args.get_int("tracks"), args.get_int("detections"), 1), threads, precisions, min_s,
+                per_pair_max, max_candidates_per_row);
   }
   auto tiny = random_model_in_dir("tiny", preset.split, 0, tmp / "tiny");
   bench_model("b: tiny shape, random", tiny, preset.split,
-              make_frame(args.get_int("tiny-tracks"), args.get_int("tiny-detections"), 2), threads, precisions, min_s, static_cast<size_t>(args.get_int("per-pair-max")),
-                args.get_int("max-candidates-per-row"));
+              make_frame(args.get_int("tiny-tracks"), args.get_int("tiny-detections"), 2), threads, precisions, min_s,
+              per_pair_max, max_candidates_per_row);
   return 0;
 }
 

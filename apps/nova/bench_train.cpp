@@ -99,9 +99,8 @@ int run_bench_train(int argc, char** argv) {
   const int64_t rows = static_cast<int64_t>(batch * tokens), box_rows = static_cast<int64_t>(batch * boxes);
   const double L = a.num_layers;
   // count: products per pair, each over one row (FLOPs per pair = count · 2 · in · out).
-  auto per_row = [&](const char* what, int64_t r, int64_t in, int64_t out, double count) {
-    nova::cli::GemmShape g{what, r, in, out, count / static_cast<double>(r)};
-    return g;
+  auto per_row = [](const char* what, int64_t r, int64_t in, int64_t out, double count) {
+    return nova::cli::GemmShape{what, r, in, out, count / static_cast<double>(r)};
   };
   const std::vector<nova::cli::GemmShape> gemms = {
       per_row("q/o proj", rows, d, d, 2 * L * tokens),

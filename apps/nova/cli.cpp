@@ -2,11 +2,8 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <limits>
 
 #include "lm_module.hpp"

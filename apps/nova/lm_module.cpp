@@ -9,8 +9,6 @@
 namespace nova::cli {
 namespace {
 
-bool g_loaded = false;
-
 std::filesystem::path binary_dir() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -30,7 +28,6 @@ std::string try_load() {
     const char* why = dlerror();
     return "cannot load the language-model module " + path + ": " + (why ? why : "unknown error");
   }
-  g_loaded = true;
   return "";
 #endif
 }
@@ -51,7 +48,5 @@ const std::string& load_lm_module() {
   static const std::string outcome = try_load();
   return outcome;
 }
-
-bool lm_module_loaded() { return g_loaded; }
 
 }  // namespace nova::cli

@@ -10,8 +10,6 @@ namespace nova::cli {
 // Loads the module once (later calls return the first outcome). Returns "" when it is loaded,
 // else why not (not built, not found beside the binary, or the loader's message).
 const std::string& load_lm_module();
-// True when the module has been loaded in this process.
-bool lm_module_loaded();
 // Where the module is looked for: beside the binary, then ../lib/nova/ (an installed tree).
 std::string lm_module_path();
 

@@ -12,19 +12,7 @@ fail=0
 "$NOVA" simulate --preset "$SRC/configs/sim/kitti_demo.yaml" --format kitti --scenes 3 --out "$T/kitti" --quiet || { echo "simulate failed"; exit 1; }
 "$NOVA" simulate --preset "$SRC/configs/sim/nuscenes.yaml" --format nuscenes --scenes 1 --out "$T/nus" --quiet || { echo "simulate failed"; exit 1; }
 
-check() {  # check <name> <expected-substring> <command...>; output goes to $T/out_<name>
-  local name=$1 expect=$2
-  shift 2
-  local err rc lines
-  err=$("$@" 2>&1 >/dev/null)
-  rc=$?
-  lines=$(printf '%s\n' "$err" | grep -c .)
-  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($err)"; fail=1; return; fi
-  if [ "$lines" -ne 1 ]; then echo "FAIL $name: expected one line of error, got $lines: $err"; fail=1; return; fi
-  if ! printf '%s' "$err" | grep -qF -- "$expect"; then echo "FAIL $name: error '$err' lacks '$expect'"; fail=1; return; fi
-  if [ -e "$T/out_$name" ]; then echo "FAIL $name: output left in $T/out_$name"; fail=1; return; fi
-  echo "ok   $name: $err"
-}
+source "$SRC/tests/cli/lib/check_error.sh"
 
 check too_many_folds "--folds 4 is more than the 3 sequences" \
   "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 4 --scorers kinematic --out "$T/out_too_many_folds"

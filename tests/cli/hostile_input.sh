@@ -11,20 +11,7 @@ fail=0
 "$NOVA" simulate --preset "$SRC/configs/sim/kitti_demo.yaml" --format kitti --scenes 2 --out "$T/kitti" --quiet || { echo "simulate failed"; exit 1; }
 "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --out "$T/results" --quiet 2>/dev/null || { echo "track failed"; exit 1; }
 
-check() {  # check <name> <expected-substring> <command...>; any output must go to $T/out_<name>
-  local name=$1 expect=$2
-  shift 2
-  local err rc lines
-  err=$("$@" 2>&1 >/dev/null)
-  rc=$?
-  lines=$(printf '%s\n' "$err" | grep -c .)
-  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($err)"; fail=1; return; fi
-  if [ "$lines" -ne 1 ]; then echo "FAIL $name: expected one line of error, got $lines: ${err:0:600}"; fail=1; return; fi
-  if [ "${#err}" -gt 300 ]; then echo "FAIL $name: error line has ${#err} characters"; fail=1; return; fi
-  if ! printf '%s' "$err" | grep -qF -- "$expect"; then echo "FAIL $name: error '$err' lacks '$expect'"; fail=1; return; fi
-  if [ -e "$T/out_$name" ]; then echo "FAIL $name: output left in $T/out_$name"; fail=1; return; fi
-  echo "ok   $name: $err"
-}
+source "$SRC/tests/cli/lib/check_error.sh"
 
 # A copy of the simulated dataset with one file changed by the given command (run in the copy).
 variant() {  # variant <name> <shell command>

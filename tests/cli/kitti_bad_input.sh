@@ -13,22 +13,7 @@ fail=0
 SEQ=$(awk '{print $1; exit}' "$T/good/seqmap.txt")
 DET=$(ls "$T/good/detections")
 
-# case <name> <expected-substring> <command...>: runs the command on a fresh copy at $T/case.
-check() {
-  local name=$1 expect=$2
-  shift 2
-  local out="$T/out_$name"
-  local err
-  err=$("$@" 2>&1 >/dev/null)
-  local rc=$?
-  local lines
-  lines=$(printf '%s\n' "$err" | grep -c .)
-  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($err)"; fail=1; return; fi
-  if [ "$lines" -ne 1 ]; then echo "FAIL $name: expected one line of error, got $lines: $err"; fail=1; return; fi
-  if ! printf '%s' "$err" | grep -qF -- "$expect"; then echo "FAIL $name: error '$err' lacks '$expect'"; fail=1; return; fi
-  if [ -n "$(ls -A "$out" 2>/dev/null)" ]; then echo "FAIL $name: partial output left in $out"; fail=1; return; fi
-  echo "ok   $name: $err"
-}
+source "$SRC/tests/cli/lib/check_error.sh"
 
 fresh() { rm -rf "$T/case"; cp -r "$T/good" "$T/case"; }
 CARF="$T/case/detections/$DET/Car/$SEQ.txt"

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "error_of.hpp"
+#include "scratch_dir.hpp"
 #include "nova/core/output_folder.hpp"
 #include "nova/core/parse.hpp"
 
@@ -21,11 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Scratch {
-  fs::path path = fs::temp_directory_path() / ("nova_test_outdir_" + std::to_string(::getpid()));
-  Scratch() { fs::create_directories(path); }
-  ~Scratch() { fs::remove_all(path); }
-};
+using nova::testing::ScratchDir;
 
 using Files = std::vector<std::pair<std::string, std::string>>;
 
@@ -52,7 +49,7 @@ size_t siblings(const fs::path& parent) {
 }  // namespace
 
 TEST(OutputFolder, ANewFolderHoldsExactlyTheFiles) {
-  Scratch s;
+  ScratchDir s("outdir");
   const fs::path out = s.path / "out";
   write_folder_atomic(out.string(), {{"a.txt", "1"}, {"sub/b.json", "2"}});
   EXPECT_EQ(contents(out), (std::map<std::string, std::string>{{"a.txt", "1"}, {"sub/b.json", "2"}}));
@@ -60,7 +57,7 @@ TEST(OutputFolder, ANewFolderHoldsExactlyTheFiles) {
 }
 
 TEST(OutputFolder, AnExistingFolderKeepsWhatTheNewSetDoesNotReplace) {
-  Scratch s;
+  ScratchDir s("outdir");
   const fs::path out = s.path / "out";
   fs::create_directories(out / "notes");
   std::ofstream(out / "a.txt") << "old";
@@ -73,7 +70,7 @@ TEST(OutputFolder, AnExistingFolderKeepsWhatTheNewSetDoesNotReplace) {
 }
 
 TEST(OutputFolder, BadTargetsAndNamesChangeNothing) {
-  Scratch s;
+  ScratchDir s("outdir");
   const fs::path file = s.path / "out";
   std::ofstream(file) << "a file";
   EXPECT_EQ(nova::testing::error_of([&] { write_folder_atomic(file.string(), {{"a.txt", "1"}}); }),
@@ -87,7 +84,7 @@ TEST(OutputFolder, BadTargetsAndNamesChangeNothing) {
 }
 
 TEST(OutputFolder, TheTemporaryFolderOfAKilledRunIsCleanedUp) {
-  Scratch s;
+  ScratchDir s("outdir");
   const pid_t child = ::fork();
   if (child == 0) ::_exit(0);
   ASSERT_GT(child, 0);
@@ -102,7 +99,7 @@ TEST(OutputFolder, TheTemporaryFolderOfAKilledRunIsCleanedUp) {
 
 // SIGKILL at 20 random moments of a rewrite: the folder is always the old set or the new set.
 TEST(OutputFolder, AKillAtAnyMomentLeavesTheOldOrTheNewFolderNeverAMix) {
-  Scratch s;
+  ScratchDir s("outdir");
   const fs::path out = s.path / "out";
   const Files old_set = sequences(10, "old", 1 << 16), new_set = sequences(10, "new", 1 << 16);
   std::map<std::string, std::string> old_map(old_set.begin(), old_set.end()), new_map(new_set.begin(), new_set.end());

@@ -1,14 +1,13 @@
 // core/parse.hpp: file-name checks for names read from input, strict numbers, hostile files.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "error_of.hpp"
+#include "scratch_dir.hpp"
 
 using namespace nova;
 
@@ -34,20 +33,8 @@ TEST(FileNames, NamesThatWouldLeaveTheOutputFolderAreRefused) {
 }
 
 // Issue 14, findings 2, 4, 5, 6, 7: hostile values get a one-line error naming file and line.
-namespace {
 namespace fs = std::filesystem;
-
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() / ("nova_test_parse_" + std::to_string(::getpid()));
-  ScratchDir() { fs::create_directories(path); }
-  ~ScratchDir() { fs::remove_all(path); }
-  std::string file(const std::string& name, const std::string& content) const {
-    const auto p = path / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-};
-}  // namespace
+using nova::testing::ScratchDir;
 
 TEST(Parse, ANulByteInsideANumberIsNotATruncatedNumber) {
   const std::string path = "d.txt";
@@ -59,8 +46,8 @@ TEST(Parse, ANulByteInsideANumberIsNotATruncatedNumber) {
 }
 
 TEST(Parse, ANulByteInAFileNamesTheLine) {
-  ScratchDir d;
-  const std::string p = d.file("nul.txt", std::string("0 1 2\n3 4\0 5\n", 13));
+  ScratchDir d("parse");
+  const std::string p = d.write("nul.txt", std::string("0 1 2\n3 4\0 5\n", 13));
   EXPECT_EQ(nova::testing::error_of([&] { read_lines(p); }), p + ":2: contains a NUL byte (not a text file?)");
 }
 
@@ -87,7 +74,7 @@ TEST(Parse, AHugeFieldIsNotEchoedWhole) {
 }
 
 TEST(Parse, ADirectoryIsNotAnEmptyFile) {
-  ScratchDir d;
+  ScratchDir d("parse");
   EXPECT_EQ(nova::testing::error_of([&] { read_text_file(d.path.string()); }),
             d.path.string() + ": is a directory, expected a file");
   EXPECT_EQ(nova::testing::error_of([&] { read_lines(d.path.string()); }),
@@ -95,8 +82,8 @@ TEST(Parse, ADirectoryIsNotAnEmptyFile) {
 }
 
 TEST(WriteFileAtomic, RefusesToReplaceASymlinkOrADirectory) {
-  ScratchDir d;
-  const std::string target = d.file("target.json", "keep me");
+  ScratchDir d("parse");
+  const std::string target = d.write("target.json", "keep me");
   const std::string link = (d.path / "link.json").string();
   fs::create_symlink(target, link);
   EXPECT_EQ(nova::testing::error_of([&] { write_file_atomic(link, "new"); }),

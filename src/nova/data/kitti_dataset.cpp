@@ -67,7 +67,6 @@ std::vector<std::vector<GtObject>> read_kitti_labels(const std::string& path, co
     g.track_id = int_field(f[1], ctx, "track_id");
     g.type = std::string(f[2]);
     if (!is_kitti_type(g.type)) throw error_at(path, n + 1, "field 'type': unknown class name '" + g.type + "'");
-    if (g.frame < 0) throw error_at(path, n + 1, "field 'frame': negative");
     g.truncation = parse_finite(f[3], ctx, "truncated");
     g.occlusion = int_field(f[4], ctx, "occluded");
     g.alpha = parse_finite(f[5], ctx, "alpha");
@@ -102,7 +101,6 @@ void read_kitti_detections(const std::string& path, const KittiCalib& calib, con
     if (f.size() != 15) throw error_at(path, n + 1, "expected 15 fields, got " + std::to_string(f.size()));
     Detection d;
     d.frame = parse_frame_index(f[0], ctx, "frame");
-    if (d.frame < 0) throw error_at(path, n + 1, "field 'frame': negative");
     const long type = parse_int(f[1], ctx, "type");
     switch (type) {
       case 1: d.raw_label = "Pedestrian"; break;

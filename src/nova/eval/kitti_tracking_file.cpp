@@ -17,22 +17,25 @@ std::string lower(std::string_view s) {
   return out;
 }
 
-int parse_integral(std::string_view text, const FieldContext& ctx, std::string_view field) {
-  const double v = parse_finite(text, ctx, field);
-  if (v != std::trunc(v))
-    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not an integer: '" + std::string(text.substr(0, 60)) + "'");
+// An integral value of `text` as int; beyond ±1e9 is an error (the cast would be undefined:
+// fuzz_kitti_tracking_file found -1e128).
+int in_int_range(double v, std::string_view text, const FieldContext& ctx, std::string_view field) {
   if (std::abs(v) > 1e9)
     throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': out of range: '" + std::string(text.substr(0, 60)) + "'");
   return static_cast<int>(v);
 }
 
-// int(float(x)), as the reference reads truncation and occlusion; out of int's range is an error
-// (found by fuzz_kitti_tracking_file: -1e128 made the cast undefined).
+// A number that must be integral (frame, track id), read as the reference does.
+int parse_integral(std::string_view text, const FieldContext& ctx, std::string_view field) {
+  const double v = parse_finite(text, ctx, field);
+  if (v != std::trunc(v))
+    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': not an integer: '" + std::string(text.substr(0, 60)) + "'");
+  return in_int_range(v, text, ctx, field);
+}
+
+// int(float(x)), as the reference reads truncation and occlusion.
 int truncated_int(std::string_view text, const FieldContext& ctx, std::string_view field) {
-  const double v = std::trunc(parse_finite(text, ctx, field));
-  if (std::abs(v) > 1e9)
-    throw error_at(ctx.path, ctx.line, "field '" + std::string(field) + "': out of range: '" + std::string(text.substr(0, 60)) + "'");
-  return static_cast<int>(v);
+  return in_int_range(std::trunc(parse_finite(text, ctx, field)), text, ctx, field);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <vector>
 
 #include "nova/core/error.hpp"
 #include "nova/model/hf_config.hpp"
@@ -69,7 +70,7 @@ void save_parameters(torch::nn::Module& module, const std::string& path, DType d
 namespace {
 // config.json against the checkpoint's own tensor shapes, before the decoder is allocated: a
 // config saying hidden_size 8192 over a small checkpoint once allocated 1.8 GB first.
-void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<std::string>& files,
+void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<SafetensorsFile>& files,
                                      const std::string& config_path) {
   const std::map<std::string, std::vector<int64_t>> expected = {
       {"model.embed_tokens.weight", {c.vocab_size, c.hidden_size}},
@@ -77,24 +78,18 @@ void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<std
       {"model.layers.0.self_attn.k_proj.weight", {int64_t(c.num_key_value_heads) * c.head_dim, c.hidden_size}},
       {"model.layers.0.mlp.gate_proj.weight", {c.intermediate_size, c.hidden_size}},
   };
-  auto shape_text = [](const std::vector<int64_t>& s) {
-    std::string t = "[";
-    for (size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
-    return t + "]";
-  };
   const std::string last_layer = "model.layers." + std::to_string(c.num_hidden_layers - 1) + ".";
   const std::string past_last = "model.layers." + std::to_string(c.num_hidden_layers) + ".";
   bool has_last = false;
-  for (const auto& path : files) {
-    const SafetensorsFile f = SafetensorsFile::open(path);
+  for (const auto& f : files) {
     for (const auto& t : f.tensors()) {
       if (auto it = expected.find(t.name); it != expected.end() && t.shape != it->second)
-        throw Error(config_path + ": the config implies " + t.name + " " + shape_text(it->second) + ", but " + path +
-                    " holds " + shape_text(t.shape));
+        throw Error(config_path + ": the config implies " + t.name + " " + shape_string(it->second) + ", but " +
+                    f.path() + " holds " + shape_string(t.shape));
       has_last = has_last || t.name.rfind(last_layer, 0) == 0;
       if (t.name.rfind(past_last, 0) == 0)
-        throw Error(config_path + ": num_hidden_layers is " + std::to_string(c.num_hidden_layers) + ", but " + path +
-                    " holds " + t.name);
+        throw Error(config_path + ": num_hidden_layers is " + std::to_string(c.num_hidden_layers) + ", but " +
+                    f.path() + " holds " + t.name);
     }
   }
   if (!has_last)
@@ -106,7 +101,9 @@ void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<std
 Qwen2ForCausalLM load_qwen2(const std::string& dir) {
   const std::string config_path = (std::filesystem::path(dir) / "config.json").string();
   const Qwen2Config cfg = read_qwen2_config(config_path);
-  const std::vector<std::string> files = resolve_checkpoint_files(dir);
+  // Opened (mmap'd, headers validated) once, for the shape check and then the load.
+  std::vector<SafetensorsFile> files;
+  for (const auto& path : resolve_checkpoint_files(dir)) files.push_back(SafetensorsFile::open(path));
   check_config_matches_checkpoint(cfg, files, config_path);
   Qwen2ForCausalLM m(cfg);
   LoadOptions opt;
