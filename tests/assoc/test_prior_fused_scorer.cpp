@@ -106,6 +106,26 @@ TEST(PriorFusedScorer, ZeroWeightAndVetoIsThePriorBitForBit) {
                                   " pairs the kinematic scorer accepted and vetoed 0 (0.0 %)");
 }
 
+TEST(PriorFusedScorer, StatesTheRefinersPYesAsConfidenceForHitCredit) {
+  // The refiner says 0.25 for every cell; with the veto off nothing changes the association,
+  // but each match of a track credits 0.25 of a hit under hit_credit: p_yes.
+  auto f = fused([](int, double) { return 0.25; }, PriorFusion{0, 0});
+  TrackerConfig c = ab3dmot_tracker();
+  c.defaults.hit_credit = HitCredit::PYes;
+  Tracker t(c, *f);
+  t.begin_sequence("s");
+  for (int i = 0; i < 4; ++i) t.step(frame(i, {det(10 + 1.0 * i, 0)}));
+  ASSERT_EQ(t.tracks().size(), 1u);
+  EXPECT_EQ(t.tracks()[0].hits, 4);
+  EXPECT_DOUBLE_EQ(t.tracks()[0].credited_hits, 1 + 3 * 0.25);
+  // The same run with hit_credit: one counts every match fully.
+  auto g = fused([](int, double) { return 0.25; }, PriorFusion{0, 0});
+  Tracker u(ab3dmot_tracker(), *g);
+  u.begin_sequence("s");
+  for (int i = 0; i < 4; ++i) u.step(frame(i, {det(10 + 1.0 * i, 0)}));
+  EXPECT_DOUBLE_EQ(u.tracks()[0].credited_hits, 4.0);
+}
+
 TEST(PriorFusedScorer, RefinerIsAskedOnlyAboutCellsThePriorAccepts) {
   KinematicScorer k(kitti_like());
   std::vector<std::pair<int, int>> asked;

@@ -367,6 +367,39 @@ TEST(Tracker, ReportedScoreModes) {
   EXPECT_EQ(run(ReportedScore::Mean, 0.5, 2, -1.0), (std::vector<double>{1.5, 3, 5, -1}));
 }
 
+TEST(Tracker, HitCreditByPYesCreditsEachMatchByTheJudgesConfidence) {
+  // One track matched twice; the scorer states a confidence of 0.25 then 0.5 for the matches.
+  // hit_credit p_yes: credited hits 1 (birth), 1.25, 1.75; bonus 2 per credited hit on score 1.
+  // hit_credit one, or no confidence stated: 1, 2, 3 hits.
+  class JudgingScorer : public TestScorer {
+   public:
+    void score(const ScoreRequest& req, PairScores& s) override {
+      TestScorer::score(req, s);
+      if (!judge) return;
+      for (int r = 0; r < s.rows; ++r)
+        for (int c = 0; c < s.cols; ++c) s.set_confidence(r, c, req.frame == 1 ? 0.25f : 0.5f);
+    }
+    bool judge = true;
+  };
+  auto run = [](HitCredit credit, bool judge) {
+    JudgingScorer s;
+    s.judge = judge;
+    TrackerConfig c = base_config();
+    c.defaults.hit_bonus = 2;
+    c.defaults.hit_cap = 10;
+    c.defaults.hit_credit = credit;
+    Tracker t(c, s);
+    t.begin_sequence("seq");
+    std::vector<double> out;
+    for (int f = 0; f < 3; ++f) out.push_back(t.step(frame(f, {det(0.1 * f, "car", 1.0)}))[0].det.score);
+    EXPECT_EQ(t.tracks().size(), 1u);
+    return out;
+  };
+  EXPECT_EQ(run(HitCredit::PYes, true), (std::vector<double>{3, 3.5, 4.5}));
+  EXPECT_EQ(run(HitCredit::One, true), (std::vector<double>{3, 5, 7}));
+  EXPECT_EQ(run(HitCredit::PYes, false), (std::vector<double>{3, 5, 7}));
+}
+
 TEST(Tracker, ConfirmScoreConfirmsAHighScoringBirthAtOnce) {
   TestScorer s;
   TrackerConfig c = base_config();

@@ -101,6 +101,9 @@ TEST(TrackerConfig, ReportedScoreAndConfirmationKeys) {
   EXPECT_NE(error_of("score: median").find("tracker.score: expected detection or mean"), std::string::npos);
   EXPECT_NE(error_of("hit_bonus: -1").find("tracker.hit_bonus: must be >= 0"), std::string::npos);
   EXPECT_NE(error_of("hit_cap: 0").find("tracker.hit_cap: must be >= 1"), std::string::npos);
+  EXPECT_EQ(c.for_class("car").hit_credit, nova::HitCredit::One);
+  EXPECT_EQ(parse("hit_credit: p_yes").for_class("car").hit_credit, nova::HitCredit::PYes);
+  EXPECT_NE(error_of("hit_credit: half").find("tracker.hit_credit: expected one or p_yes, got 'half'"), std::string::npos);
   EXPECT_NE(error_of("confirm_score: x").find("tracker.confirm_score"), std::string::npos);
   const std::string s = nova::format_tracker_config(c);
   EXPECT_NE(s.find("score: mean"), std::string::npos);

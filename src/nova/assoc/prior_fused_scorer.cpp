@@ -78,6 +78,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
       const double m = margin(scores.at(r, c), thr);
       const bool veto = q < fusion_.veto && m <= fusion_.veto_margin;
+      scores.set_confidence(r, c, static_cast<float>(q));  // the LM's judgement, kept for hit credit
       if (log_on_) {
         const Track& t = *req.tracks[r];
         const Detection& d = req.detections[c];

@@ -15,7 +15,8 @@
 // Margins keep the weight independent of the prior's metric (GIoU maps to p in [0, 1], a 2 m
 // distance gate to [0.96, 1]), and the floor keeps every accepted cell accepted: the refiner
 // re-ranks the prior's candidates, and only its veto takes a match away. Cells the prior rejects
-// stay as the prior scored them. Everything a refiner's p_yes adds to the
+// stay as the prior scored them. Every p_refiner is also stated as the cell's confidence
+// (PairScores::confidence), so the tracker can credit a match by it (tracker hit_credit: p_yes). Everything a refiner's p_yes adds to the
 // motion prior is measured against the prior alone (docs/lm_tracking.md).
 #include <cstdint>
 #include <memory>

@@ -14,6 +14,7 @@ void PairScores::reset(int r, int c) {
   p.assign(static_cast<std::size_t>(r) * c, 0.0f);
   evaluated.assign(static_cast<std::size_t>(r) * c, 0);
   has_reference = false;
+  has_confidence = false;
 }
 
 }  // namespace nova

@@ -31,6 +31,7 @@
 // Errors: score() may throw on an internal failure; the tracker catches it, counts it in
 // FrameStats, and treats that frame's pairs as unmatched (one frame never throws).
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -66,7 +67,22 @@ struct PairScores {
   bool has_reference = false;
   std::vector<float> reference_p;
   std::vector<std::uint8_t> reference_evaluated;
+  // A scorer with a judge of identity (the LM refining the kinematic prior) may state, per cell,
+  // its p_yes that the pair is one object, independent of how the cell was decided (NaN = not
+  // judged). The tracker credits a match's hit by it (ClassTrackerConfig::hit_credit).
+  bool has_confidence = false;
+  std::vector<float> confidence;
   void reset(int r, int c);
+  void set_confidence(int r, int c, float value) {
+    if (!has_confidence) confidence.assign(p.size(), std::numeric_limits<float>::quiet_NaN());
+    has_confidence = true;
+    confidence[static_cast<std::size_t>(r) * cols + c] = value;
+  }
+  // The judge's p_yes for a cell, NaN when none was stated.
+  float confidence_at(int r, int c) const {
+    return has_confidence ? confidence[static_cast<std::size_t>(r) * cols + c]
+                          : std::numeric_limits<float>::quiet_NaN();
+  }
   void keep_reference() {
     reference_p = p;
     reference_evaluated = evaluated;

@@ -36,6 +36,9 @@ struct Track {
   int misses = 0;                  // frames since the last match (AB3DMOT's time_since_update)
   int age = 0;                     // frames since birth
   double score_sum = 0;            // Σ scores of all matched detections (birth included)
+  // Hits as credited for the hit bonus (ClassTrackerConfig::hit_credit): the birth counts 1, each
+  // match 1, or the judge's p_yes of that match (PairScores::confidence) under hit_credit: p_yes.
+  double credited_hits = 0;
   bool score_confirmed = false;    // a matched detection reached the class's confirm_score
   std::size_t slot = 0;            // scorer-private per-track storage index (set by the tracker,
                                    // stable for the track's life, reused after removal)

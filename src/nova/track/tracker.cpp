@@ -18,7 +18,7 @@ bool confirms_by_score(const ClassTrackerConfig& c, const Detection& d) {
 
 double reported_score(const ClassTrackerConfig& c, const Track& t) {
   const double base = c.score == ReportedScore::Mean && t.hits > 0 ? t.score_sum / t.hits : t.last.score;
-  return base + c.hit_bonus * std::min(t.hits, c.hit_cap);
+  return base + c.hit_bonus * std::min(t.credited_hits, static_cast<double>(c.hit_cap));
 }
 
 // The track's class after a match labelled `label` (TrackerConfig::track_class).
@@ -92,6 +92,7 @@ void Tracker::new_track(const Detection& det) {
   t.predicted = det.box;
   t.hits = 1;
   t.score_sum = det.score;
+  t.credited_hits = 1;
   t.score_confirmed = confirms_by_score(config_.for_class(det.label), det);
   if (!free_slots_.empty()) {
     t.slot = free_slots_.back();
@@ -257,6 +258,10 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     ++t.hits;
     t.misses = 0;
     t.score_sum += d.score;
+    const float judged = scores_.confidence_at(r, c);
+    t.credited_hits += config_.for_class(t.label).hit_credit == HitCredit::PYes && std::isfinite(judged)
+                           ? std::clamp(static_cast<double>(judged), 0.0, 1.0)
+                           : 1.0;
     t.score_confirmed = t.score_confirmed || confirms_by_score(config_.for_class(t.label), d);
     if (config_.motion == MotionModel::ConstantVelocity) {
       Box3D z = d.box;

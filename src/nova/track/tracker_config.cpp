@@ -16,7 +16,7 @@ constexpr double kNoThreshold = -1e300;
 const std::vector<std::string> kClassKeys = {"detection_threshold", "birth_threshold", "gate", "yes_threshold",
                                              "min_hits", "max_age", "assignment", "emit_lost",
                                              "lost_score", "score", "hit_bonus", "hit_cap",
-                                             "confirm_score"};
+                                             "hit_credit", "confirm_score"};
 
 Error key_error(const std::string& path, const std::string& where, const std::string& key, const std::string& msg) {
   return Error(path + ": " + where + "." + key + ": " + msg);
@@ -103,6 +103,11 @@ void apply_class_keys(const YAML::Node& node, const std::string& path, const std
       if (c.hit_bonus < 0) throw key_error(path, where, key, "must be >= 0");
     } else if (key == "hit_cap") {
       c.hit_cap = read_int(v, path, where, key, 1);
+    } else if (key == "hit_credit") {
+      const std::string s = read_string(v, path, where, key);
+      if (s == "one") c.hit_credit = HitCredit::One;
+      else if (s == "p_yes") c.hit_credit = HitCredit::PYes;
+      else throw key_error(path, where, key, "expected one or p_yes, got '" + s + "'");
     } else if (key == "confirm_score") {
       if (is_none(v)) c.confirm_score.reset();
       else c.confirm_score = read_number(v, path, where, key);
@@ -137,6 +142,7 @@ void format_class(std::ostringstream& o, const ClassTrackerConfig& c, const std:
   o << "\n" << indent << "score: " << to_string(c.score) << "\n";
   o << indent << "hit_bonus: " << c.hit_bonus << "\n";
   o << indent << "hit_cap: " << c.hit_cap << "\n";
+  o << indent << "hit_credit: " << to_string(c.hit_credit) << "\n";
   o << indent << "confirm_score: ";
   if (c.confirm_score) o << *c.confirm_score; else o << "none";
   o << "\n";
@@ -147,6 +153,7 @@ void format_class(std::ostringstream& o, const ClassTrackerConfig& c, const std:
 const char* to_string(AssignmentMethod m) { return m == AssignmentMethod::Hungarian ? "hungarian" : "greedy"; }
 const char* to_string(MotionModel m) { return m == MotionModel::None ? "none" : "constant_velocity"; }
 const char* to_string(ReportedScore s) { return s == ReportedScore::Detection ? "detection" : "mean"; }
+const char* to_string(HitCredit c) { return c == HitCredit::One ? "one" : "p_yes"; }
 const char* to_string(FeasibilityRule r) {
   return r == FeasibilityRule::YesThresholdBefore ? "yes_threshold" : "threshold_after";
 }

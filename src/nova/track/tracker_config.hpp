@@ -33,6 +33,9 @@
 //     score: detection           # reported score: detection (last matched) or mean (track's mean)
 //     hit_bonus: 0               # + hit_bonus · min(hits, hit_cap) on reported scores
 //     hit_cap: 1
+//     hit_credit: one            # what a match adds to the hits of the bonus: one (AB3DMOT), or
+//                                #   p_yes: the LM's p_yes that it continues the track (ours; a
+//                                #   track the LM doubts ranks lower; one where no p_yes is given)
 //     confirm_score: none        # a matched detection scoring >= this confirms the track at once
 //     warmup_output: false       # AB3DMOT: report tentative tracks while frame <= min_hits
 //     output_score: frame        # frame: each row keeps the score reported at its frame (online);
@@ -59,6 +62,11 @@ enum class MotionModel {
 enum class ReportedScore {
   Detection,  // the last matched detection's score
   Mean,       // mean score of the track's matched detections so far
+};
+// What one match adds to the hits that earn the hit bonus.
+enum class HitCredit {
+  One,   // every match counts 1 (AB3DMOT's hit count)
+  PYes,  // the identity judge's p_yes for the match (PairScores::confidence), 1 where it gave none
 };
 enum class OutputScore {
   Frame,      // each row: the score the tracker reported at that frame
@@ -91,6 +99,7 @@ struct ClassTrackerConfig {
   ReportedScore score = ReportedScore::Detection;
   double hit_bonus = 0;                 // [score units per hit], >= 0
   int hit_cap = 1;                      // hits beyond this earn no further bonus
+  HitCredit hit_credit = HitCredit::One; // how a match counts towards those hits
   // A track is confirmed once hits >= min_hits, or at once when a matched detection (the birth
   // one included) scores >= confirm_score; none = hits only.
   std::optional<double> confirm_score;
@@ -136,5 +145,6 @@ const char* to_string(AssignmentMethod m);
 const char* to_string(FeasibilityRule r);
 const char* to_string(MotionModel m);
 const char* to_string(ReportedScore s);
+const char* to_string(HitCredit c);
 
 }  // namespace nova
