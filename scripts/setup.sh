@@ -9,8 +9,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libpcre2-dev
   libtorch-dev libopenblas0-openmp libgloo-dev
-  python3-numpy
+  python3-numpy python3-dev pybind11-dev python3-pytest
   libicu-dev
+  chromium
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
