@@ -6,6 +6,7 @@ nova_module_tests(assoc DEPS nova_eval)  # KITTI track + evaluate data test
 nova_module_tests(eval DEPS nova_assoc)
 nova_module_tests(viz)
 nova_module_tests(experiment)
+nova_module_tests(api)
 if(NOVA_WITH_TORCH)
   nova_module_tests(model LABELS torch)
   nova_module_tests(assoc_lm DIR assoc/lm LABELS torch)

@@ -3,6 +3,7 @@
 
 #include "cli.hpp"
 #include "lm_module.hpp"
+#include "nova/version.hpp"
 
 namespace {
 int run_version(int argc, char** argv) {
@@ -10,10 +11,10 @@ int run_version(int argc, char** argv) {
   if (!args.parse(argc, argv)) return 0;
 #ifdef NOVA_WITH_TORCH
   // Only looked for, not loaded: `version` must start as fast as any command that needs no tensor.
-  std::printf("nova 0.1.0 (language-model scorer: built, loaded on demand from %s)\n",
+  std::printf("nova %s (language-model scorer: built, loaded on demand from %s)\n", nova::kVersion,
               nova::cli::lm_module_path().c_str());
 #else
-  std::printf("nova 0.1.0 (language-model scorer: not built, libtorch missing)\n");
+  std::printf("nova %s (language-model scorer: not built, libtorch missing)\n", nova::kVersion);
 #endif
   return 0;
 }
