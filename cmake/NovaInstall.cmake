@@ -11,6 +11,10 @@ include(CMakePackageConfigHelpers)
 set(NOVA_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/nova)
 
 set(nova_exported nova_core nova_data nova_sim nova_track nova_assoc nova_eval nova_experiment nova_viz nova_api)
+foreach(t ${nova_exported})  # nova::api, nova::core, ... rather than nova::nova_api
+  string(REGEX REPLACE "^nova_" "" short ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${short})
+endforeach()
 install(TARGETS ${nova_exported} EXPORT novaTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

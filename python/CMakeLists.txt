@@ -19,7 +19,7 @@ target_compile_options(nova_python PRIVATE -Wall -Wextra -Wno-unused-parameter)
 foreach(f __init__.py __init__.pyi py.typed)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/nova/${f} ${NOVA_PYTHON_DIR}/${f} COPYONLY)
 endforeach()
-set(NOVA_PYTHON_BUILT ON PARENT_SCOPE)
+set(NOVA_PYTHON_EXECUTABLE ${PYTHON_EXECUTABLE} CACHE INTERNAL "interpreter the module is built for (tests run it)")
 execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
                 OUTPUT_VARIABLE NOVA_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
 file(RELATIVE_PATH nova_python_to_lib /${NOVA_PYTHON_SITE}/nova /${CMAKE_INSTALL_LIBDIR})

@@ -19,3 +19,9 @@ foreach(t ${cli_tests})
   add_test(NAME cli_${n} COMMAND bash ${t} $<TARGET_FILE:nova> ${CMAKE_SOURCE_DIR} ${NOVA_SHARED_DATA_DIR})
   set_tests_properties(cli_${n} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()
+# The Python module's tests (tests/python/), with Debian's interpreter, when the module is built.
+if(TARGET nova_python)
+  add_test(NAME python_bindings COMMAND ${NOVA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_bindings PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NOVA_BIN=$<TARGET_FILE:nova>;NOVA_SRC=${CMAKE_SOURCE_DIR};NOVA_SHARED_DATA=${NOVA_SHARED_DATA_DIR}")
+endif()
