@@ -19,6 +19,8 @@ constexpr double kGatedCost = 1e9;  // the reference's max_cost for gated cells
 struct Trajectory {
   std::vector<int> ids;
   std::vector<char> ignored;
+  std::vector<int> frames;  // frame of each appearance; filled only when a match log is asked for
+  int gt_track_id = 0;
 };
 
 struct TrajectoryCounts {
@@ -26,8 +28,9 @@ struct TrajectoryCounts {
 };
 
 // IDS, FRAG and MT/PT/ML of one trajectory, following the reference loop literally (including
-// that the first appearance always counts as tracked-or-not even when ignored).
-void count_trajectory(const Trajectory& t, TrajectoryCounts& c) {
+// that the first appearance always counts as tracked-or-not even when ignored). With `events`,
+// each IDS / FRAG is also recorded where it is counted.
+void count_trajectory(const Trajectory& t, TrajectoryCounts& c, std::vector<TrajectoryEvent>* events = nullptr) {
   const auto& g = t.ids;
   const auto& ign = t.ignored;
   const size_t n = g.size();
@@ -39,6 +42,9 @@ void count_trajectory(const Trajectory& t, TrajectoryCounts& c) {
     ++c.ml;
     return;
   }
+  auto record = [&](TrajectoryEventKind kind, size_t f, int previous) {
+    if (events) events->push_back({kind, t.frames[f], t.gt_track_id, g[f], previous});
+  };
   int last_id = g[0];
   long tracked = g[0] >= 0 ? 1 : 0;
   size_t f = 0;
@@ -47,8 +53,14 @@ void count_trajectory(const Trajectory& t, TrajectoryCounts& c) {
       last_id = -1;
       continue;
     }
-    if (last_id != g[f] && last_id != -1 && g[f] != -1 && g[f - 1] != -1) ++c.ids;
-    if (f < n - 1 && g[f - 1] != g[f] && last_id != -1 && g[f] != -1 && g[f + 1] != -1) ++c.frag;
+    if (last_id != g[f] && last_id != -1 && g[f] != -1 && g[f - 1] != -1) {
+      ++c.ids;
+      record(TrajectoryEventKind::IdSwitch, f, last_id);
+    }
+    if (f < n - 1 && g[f - 1] != g[f] && last_id != -1 && g[f] != -1 && g[f + 1] != -1) {
+      ++c.frag;
+      record(TrajectoryEventKind::Fragmentation, f, g[f - 1]);
+    }
     if (g[f] != -1) {
       ++tracked;
       last_id = g[f];
@@ -56,7 +68,10 @@ void count_trajectory(const Trajectory& t, TrajectoryCounts& c) {
   }
   if (n > 1) {
     f = n - 1;  // the reference reuses the loop variable, which ends at the last appearance
-    if (g[f - 1] != g[f] && last_id != -1 && g[f] != -1 && !ign[f]) ++c.frag;
+    if (g[f - 1] != g[f] && last_id != -1 && g[f] != -1 && !ign[f]) {
+      ++c.frag;
+      record(TrajectoryEventKind::Fragmentation, f, g[f - 1]);
+    }
   }
   long n_ign = 0;
   for (char x : ign) n_ign += x ? 1 : 0;
@@ -64,6 +79,30 @@ void count_trajectory(const Trajectory& t, TrajectoryCounts& c) {
   if (ratio > 0.8) ++c.mt;
   else if (ratio < 0.2) ++c.ml;
   else ++c.pt;
+}
+
+// The outcome of every box of one frame, from the pass's own matching state (the same tests the
+// counts above use).
+void record_frame(const ClearMotFrame& fr, const std::vector<int>& kept, const std::vector<int>& col,
+                  const std::vector<char>& gt_matched,
+                  const std::vector<char>& matched_ever, ClearMotFrameMatches& m) {
+  const size_t n_g = fr.gt.size(), n_t = kept.size();
+  m.gt.assign(n_g, GtOutcome::Missed);
+  m.gt_pred.assign(n_g, -1);
+  m.pred.assign(fr.preds.size(), PredOutcome::Dropped);
+  for (size_t k = 0; k < n_t; ++k) {
+    const int idx = kept[k];
+    m.pred[idx] = fr.preds[idx].ignorable && !matched_ever[idx] ? PredOutcome::Ignored : PredOutcome::FalsePositive;
+  }
+  for (size_t i = 0; i < n_g; ++i) {
+    const bool ignored = fr.gt[i].ignored;
+    if (gt_matched[i]) {
+      const int idx = kept[col[i]];
+      m.gt_pred[i] = idx;
+      m.pred[idx] = ignored ? PredOutcome::MatchedIgnored : PredOutcome::Matched;
+    }
+    m.gt[i] = ignored ? GtOutcome::Ignored : gt_matched[i] ? GtOutcome::Matched : GtOutcome::Missed;
+  }
 }
 
 }  // namespace
@@ -116,8 +155,13 @@ ClearMotEvaluator::ClearMotEvaluator(std::vector<ClearMotSequence> sequences, Cl
   }
 }
 
-ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
+ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level, ClearMotMatchLog* log) {
   ClearMotRun out;
+  if (log) {
+    log->threshold = threshold;
+    log->frames.assign(seqs_.size(), {});
+    log->events.assign(seqs_.size(), {});
+  }
   out.threshold = threshold;
   out.recall_level = recall_level;
   tp_scores_.clear();
@@ -155,7 +199,9 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
     for (auto& t : trajectories) {
       t.ids.clear();
       t.ignored.clear();
+      t.frames.clear();
     }
+    if (log) log->frames[s].resize(seq.frames.size());
     for (size_t f = 0; f < seq.frames.size(); ++f) {
       const ClearMotFrame& fr = seq.frames[f];
       auto& matched_ever = matched_ever_[s][f];
@@ -201,6 +247,7 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
         const int idx = kept[k];
         if (fr.preds[idx].ignorable && !matched_ever[idx]) ++n_ignored_pred;
       }
+      if (log) record_frame(fr, kept, col, gt_matched, matched_ever, log->frames[s][f]);
 
       long ignored_fn = 0, ignored_tp = 0;
       for (int i = 0; i < n_g; ++i) {
@@ -208,6 +255,10 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
         Trajectory& t = trajectories[sl.gt[f][i]];
         t.ids.push_back(gt_matched[i] ? gt_tracker[i] : -1);
         t.ignored.push_back(g.ignored ? 1 : 0);
+        if (log) {
+          t.frames.push_back(static_cast<int>(f));
+          t.gt_track_id = g.track_id;
+        }
         if (!g.ignored) continue;
         if (gt_matched[i]) ++ignored_tp;
         else ++ignored_fn;
@@ -221,7 +272,11 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level) {
       out.fp += n_t - n_matched - n_ignored_pred;
     }
     out.n_gt_trajectories += sl.n_gt;
-    for (const auto& t : trajectories) count_trajectory(t, tc);
+    for (const auto& t : trajectories) count_trajectory(t, tc, log ? &log->events[s] : nullptr);
+    if (log)
+      std::stable_sort(log->events[s].begin(), log->events[s].end(), [](const TrajectoryEvent& a, const TrajectoryEvent& b) {
+        return a.frame != b.frame ? a.frame < b.frame : a.kind < b.kind;
+      });
   }
 
   out.ids = tc.ids;
@@ -283,7 +338,7 @@ std::pair<std::vector<double>, std::vector<double>> sweep_thresholds(std::vector
   return {thresholds, recalls};
 }
 
-ClearMotResult ClearMotEvaluator::evaluate() {
+ClearMotResult ClearMotEvaluator::evaluate(ClearMotMatchLog* best_log) {
   ClearMotResult res;
   const ClearMotRun first = run();
   const auto [thresholds, levels] = sweep_thresholds(tp_scores_, first.tp + first.fn, opt_.num_levels);
@@ -306,7 +361,7 @@ ClearMotResult ClearMotEvaluator::evaluate() {
   res.samota = sum_smota / denom;
   res.amota = sum_mota / denom;
   res.amotp = sum_motp / denom;
-  res.best = run(best_threshold, 1.0);
+  res.best = run(best_threshold, 1.0, best_log);
   return res;
 }
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "nova/eval/clear_mot_match_log.hpp"
 #include "nova/eval/metrics.hpp"
 
 namespace nova {
@@ -26,12 +27,14 @@ namespace nova {
 struct ClearMotGt {
   int track_id = 0;
   bool ignored = false;  // truncated / occluded / neighbouring class: never an FN, never a TP
+  long source = -1;      // where the protocol took the box from (for viewers; the evaluator ignores it)
 };
 
 struct ClearMotPred {
   int track_id = 0;
   double score = 0;        // the box's own score (the evaluator averages it per track)
   bool ignorable = false;  // ignored when unmatched: neighbouring class, ≤ min height, in DontCare
+  long source = -1;        // where the protocol took the box from (for viewers; the evaluator ignores it)
 };
 
 struct ClearMotFrame {
@@ -69,11 +72,13 @@ class ClearMotEvaluator {
 
   // One pass at a score threshold (tracks whose mean score < threshold are dropped). Passes
   // change state the way the reference's do (mean scores recomputed, matched flags kept), so
-  // call them in protocol order; `evaluate()` does.
-  ClearMotRun run(double threshold = -10000, double recall_level = 1.0);
+  // call them in protocol order; `evaluate()` does. With `log`, also records every box's outcome
+  // and every IDS / FRAG of the pass (clear_mot_match_log.hpp); the numbers are the same.
+  ClearMotRun run(double threshold = -10000, double recall_level = 1.0, ClearMotMatchLog* log = nullptr);
 
-  // The whole protocol: unfiltered pass, thresholds, sweep, best-MOTA pass.
-  ClearMotResult evaluate();
+  // The whole protocol: unfiltered pass, thresholds, sweep, best-MOTA pass. `best_log` receives
+  // the best-MOTA pass's matching, the one the single-threshold metrics come from.
+  ClearMotResult evaluate(ClearMotMatchLog* best_log = nullptr);
 
   // TP scores of the last pass (track means), in matching order.
   const std::vector<double>& last_tp_scores() const { return tp_scores_; }

@@ -43,8 +43,9 @@ std::vector<ClearMotSequence> lidar_class_sequences(const std::vector<Sequence>&
           preds.push_back(&t);
         }
       }
-      for (const auto* o : gts) fr.gt.push_back({o->track_id, false});
-      for (const auto* t : preds) fr.preds.push_back({t->track_id, t->det.score, false});
+      // source: the box's index in its frame's list (g.gt[f], res->frames[f]).
+      for (const auto* o : gts) fr.gt.push_back({o->track_id, false, static_cast<long>(o - g.gt[f].data())});
+      for (const auto* t : preds) fr.preds.push_back({t->track_id, t->det.score, false, static_cast<long>(t - res->frames[f].data())});
       fr.iou.resize(gts.size() * preds.size());
       for (size_t i = 0; i < gts.size(); ++i)
         for (size_t k = 0; k < preds.size(); ++k) fr.iou[i * preds.size() + k] = iou_3d(gts[i]->box, preds[k]->det.box);

@@ -151,7 +151,7 @@ std::vector<ClearMotSequence> kitti_class_sequences(const KittiEvalData& data, c
       for (const auto* r : g) {
         const bool ignored = r->occlusion > opt.max_occlusion || r->truncation > opt.max_truncation ||
                              neighbouring_class(cls, r->type);
-        fr.gt.push_back({r->track_id, ignored});
+        fr.gt.push_back({r->track_id, ignored, static_cast<long>(r - s.gt.data())});
       }
       for (const auto* r : t) {
         bool ignorable = neighbouring_class(cls, r->type) || std::abs(r->box2d.y1 - r->box2d.y2) <= opt.min_height;
@@ -159,7 +159,7 @@ std::vector<ClearMotSequence> kitti_class_sequences(const KittiEvalData& data, c
           if (ignorable) break;
           ignorable = overlap_of_prediction(r->box2d, d->box2d) > 0.5;
         }
-        fr.preds.push_back({r->track_id, r->score, ignorable});
+        fr.preds.push_back({r->track_id, r->score, ignorable, static_cast<long>(r - s.results.data())});
       }
       fr.iou.resize(g.size() * t.size());
       for (size_t i = 0; i < g.size(); ++i)
