@@ -6,7 +6,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -157,11 +161,44 @@ std::map<std::string, std::string> scorer_options(const std::optional<std::strin
   return o;
 }
 
+// Points stdout and stderr at /dev/null while alive (a library call prints no tables; errors
+// still reach Python, as exceptions).
+class SilencedOutput {
+ public:
+  explicit SilencedOutput(bool on) {
+    if (!on) return;
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null < 0) return;
+    saved_out_ = ::dup(1);
+    saved_err_ = ::dup(2);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::close(null);
+  }
+  ~SilencedOutput() {
+    if (saved_out_ < 0) return;
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::dup2(saved_out_, 1);
+    ::dup2(saved_err_, 2);
+    ::close(saved_out_);
+    ::close(saved_err_);
+  }
+  SilencedOutput(const SilencedOutput&) = delete;
+  SilencedOutput& operator=(const SilencedOutput&) = delete;
+
+ private:
+  int saved_out_ = -1, saved_err_ = -1;
+};
+
 // Runs a `nova` command in-process; a non-zero exit without an exception is a ValueError too.
-void run_cli(const std::string& name, const std::vector<std::string>& args) {
+void run_cli(const std::string& name, const std::vector<std::string>& args, bool verbose) {
   int rc = 0;
   {
     py::gil_scoped_release release;
+    SilencedOutput silence(!verbose);
     rc = nova::cli::run_command("", name, args);
   }
   if (rc != 0) throw py::value_error("nova " + name + " failed (exit " + std::to_string(rc) + ")");
@@ -265,7 +302,7 @@ PYBIND11_MODULE(_nova, m) {
         "Write tracked sequences in the dataset's own format, as `nova track` does (atomically).");
 
   m.def("evaluate", [](const std::string& protocol, const std::string& gt, const std::string& results,
-                       std::optional<std::string> config, std::vector<std::string> extra) {
+                       std::optional<std::string> config, std::vector<std::string> extra, bool verbose) {
           const auto dir = std::filesystem::temp_directory_path() /
                            ("nova-eval-" + std::to_string(std::random_device{}()));
           std::filesystem::create_directories(dir);
@@ -274,7 +311,7 @@ PYBIND11_MODULE(_nova, m) {
           if (config) args.insert(args.end(), {"--config", *config});
           args.insert(args.end(), extra.begin(), extra.end());
           try {
-            run_cli("eval", args);
+            run_cli("eval", args, verbose);
             nlohmann::json j = nlohmann::json::parse(nova::read_text_file(json_path));
             std::filesystem::remove_all(dir);
             return json_to_python(j);
@@ -285,17 +322,18 @@ PYBIND11_MODULE(_nova, m) {
           }
         },
         py::arg("protocol"), py::arg("gt"), py::arg("results"), py::arg("config") = py::none(),
-        py::arg("extra_args") = std::vector<std::string>{},
+        py::arg("extra_args") = std::vector<std::string>{}, py::arg("verbose") = false,
         "Evaluate results with a protocol (kitti, nuscenes, v2x); returns the report `nova eval --json` writes. "
-        "extra_args: more `nova eval` flags, e.g. ['--version', 'v1.0-mini', '--eval-set', 'mini_val'].");
+        "extra_args: more `nova eval` flags, e.g. ['--version', 'v1.0-mini', '--eval-set', 'mini_val']; "
+        "verbose: print the tables as `nova eval` does.");
 
   m.def("simulate", [](const std::string& preset, const std::string& out, std::uint64_t seed, int scenes,
-                       const std::string& format, bool overwrite) {
+                       const std::string& format, bool overwrite, bool verbose) {
           std::vector<std::string> args = {"--preset", preset, "--out", out, "--seed", std::to_string(seed),
                                            "--scenes", std::to_string(scenes), "--format", format};
           if (overwrite) args.push_back("--overwrite");
-          run_cli("simulate", args);
+          run_cli("simulate", args, verbose);
         },
         py::arg("preset"), py::arg("out"), py::arg("seed") = 0, py::arg("scenes") = 10, py::arg("format") = "kitti",
-        py::arg("overwrite") = false, "Write simulated open-vocabulary scenes (as `nova simulate`).");
+        py::arg("overwrite") = false, py::arg("verbose") = false, "Write simulated open-vocabulary scenes (as `nova simulate`).");
 }

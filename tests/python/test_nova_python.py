@@ -87,6 +87,18 @@ class FrameByFrameEqualsTheCli(unittest.TestCase):
         self.assertEqual(same_files(cli_out, py_out), [])
 
 
+class Simulate(unittest.TestCase):
+    def test_simulate_then_read_back(self):
+        out = os.path.join(tempfile.mkdtemp(prefix="nova-py-sim-"), "sim")
+        nova.simulate(os.path.join(SRC, "configs", "sim", "kitti_demo.yaml"), out, seed=7, scenes=2, format="kitti")
+        seqs = nova.read_dataset(out, PRESET, detector="sim_ov", labels=True)
+        self.assertEqual(len(seqs), 2)
+        self.assertGreater(sum(len(s.frame(i)["score"]) for s in seqs for i in range(s.num_frames)), 10)
+        with self.assertRaises(ValueError) as cm:
+            nova.simulate(os.path.join(SRC, "configs", "sim", "kitti_demo.yaml"), out + "2", scenes=0)
+        self.assertIn("--scenes", str(cm.exception))
+
+
 class BadInputRaisesValueError(unittest.TestCase):
     def setUp(self):
         self.t = nova.Tracker(PRESET)
