@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "eval_options.hpp"
 #include "report_targets.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
@@ -19,22 +20,11 @@
 namespace {
 namespace fs = std::filesystem;
 
-// The preset's class split; the built-in KITTI split when the default preset path is absent.
+using nova::cli::summation_of;
+
 nova::DatasetPreset preset_or_default(const nova::cli::Args& args, const std::string& default_path,
                                       const nova::ClassSplit& fallback) {
-  const std::string path = args.get("config");
-  if (fs::exists(path) || path != default_path) return nova::load_preset(path);
-  std::fprintf(stderr, "nova eval: note: %s not found; using the built-in class split\n", path.c_str());
-  nova::DatasetPreset p;
-  p.path = "(built-in)";
-  p.split = fallback;
-  return p;
-}
-
-nova::ScoreSummation summation_of(const std::string& v) {
-  if (v == "sequential") return nova::ScoreSummation::Sequential;
-  if (v == "compensated") return nova::ScoreSummation::Compensated;
-  throw nova::Error("--score-sum must be sequential or compensated, not '" + v + "'");
+  return nova::cli::preset_or_default(args, default_path, fallback, "eval");
 }
 
 void add_report_options(nova::cli::Args& args) {
@@ -58,16 +48,7 @@ void emit_report(const nova::EvalReport& rep, const nova::cli::Args& args) {
   for (const auto& p : nova::write_report_files(rep, files)) std::fprintf(stderr, "nova eval: wrote %s\n", p.c_str());
 }
 
-// The preset's optional `eval:` section (docs/design.md §3: unknown keys are errors).
-void read_kitti_eval_section(const nova::DatasetPreset& preset, nova::KittiEvalOptions& opt) {
-  const YAML::Node sec = preset.section("eval");
-  if (!sec || sec.IsNull()) return;
-  nova::check_known_keys(sec, preset.path, "eval", {"iou_threshold", "min_height_px", "max_truncation", "max_occlusion"});
-  nova::read_optional(sec, "iou_threshold", opt.iou_threshold, preset.path, "eval");
-  nova::read_optional(sec, "min_height_px", opt.min_height, preset.path, "eval");
-  nova::read_optional(sec, "max_truncation", opt.max_truncation, preset.path, "eval");
-  nova::read_optional(sec, "max_occlusion", opt.max_occlusion, preset.path, "eval");
-}
+using nova::cli::read_kitti_eval_section;
 
 int run_kitti(int argc, char** argv) {
   nova::cli::Args args("eval --protocol kitti",
@@ -81,10 +62,7 @@ int run_kitti(int argc, char** argv) {
   add_report_options(args);
   if (!args.parse(argc, argv)) return 0;
   nova::cli::check_report_targets(args);
-  const nova::ClassSplit kitti_split({"car", "pedestrian", "cyclist"},
-                                     {{"van", "car"}, {"truck", "car"}, {"tram", "car"}, {"person_sitting", "pedestrian"}},
-                                     {"car", "cyclist"}, {"pedestrian"});
-  const nova::DatasetPreset preset = preset_or_default(args, "configs/kitti.yaml", kitti_split);
+  const nova::DatasetPreset preset = preset_or_default(args, "configs/kitti.yaml", nova::cli::builtin_kitti_split());
   nova::KittiEvalOptions opt;
   read_kitti_eval_section(preset, opt);
   if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
