@@ -24,6 +24,8 @@ echo "[demo] tracking with the $SCORER scorer"
 echo "[demo] evaluating (KITTI protocol, 3D IoU 0.25)"
 "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$OUT/data" --results "$OUT/results" \
   --json "$OUT/eval.json" --markdown "$OUT/eval.md"
+echo "[demo] viewer of the first sequence with the evaluator's events: $OUT/viewer/index.html"
+"$NOVA" viz --config configs/kitti.yaml --gt "$OUT/data" --results "$OUT/results" --out "$OUT/viewer" > /dev/null
 
 # The same detections with the kinematic baseline and the oracle (association by ground-truth
 # identity: the headroom of any associator), side by side with the LM.
@@ -64,4 +66,4 @@ for row in Base Novel; do
   done
 done
 grep -h "changed" "$OUT/ov/lm.log" | sed 's/^# /[demo] /'
-echo "[demo] results in $OUT/ (eval.json, eval.md; compare/ and ov/ for the three scorers)"
+echo "[demo] results in $OUT/ (eval.json, eval.md, viewer/index.html; compare/ and ov/ for the three scorers)"

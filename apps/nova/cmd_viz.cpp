@@ -85,14 +85,14 @@ int run_viz(int argc, char** argv) {
   opt.hota = false;
 
   nova::KittiEvalData data = nova::load_kitti_eval_data(args.get("gt"), args.get("results"));
-  const std::string note = nova::keep_sequences_with_results(data, req.sequence);
-  if (!note.empty()) std::fprintf(stderr, "nova viz: note: %s\n", note.c_str());
+  const std::string note = nova::keep_sequences_with_results(data, req.sequence);  // printed once all went well
   const nova::Scene scene = nova::collect_kitti_scene(data, opt, req);
   const auto files = nova::scene_viewer_files(scene, vopt);
 
   if (args.get_flag("overwrite")) fs::remove_all(out_dir);
   nova::write_folder_atomic(out_dir.string(), files);
 
+  if (!note.empty()) std::fprintf(stderr, "nova viz: note: %s\n", note.c_str());
   const int first = scene.frames.front().frame, last = scene.frames.back().frame;
   std::printf("nova viz: %s sequence %s frames %d:%d, iou %g: %zu events\n", scene.protocol.c_str(),
               scene.sequence.c_str(), first, last, opt.iou_threshold, scene.events.size());

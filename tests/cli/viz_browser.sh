@@ -24,13 +24,17 @@ head -1 "$kitti/seqmap.txt" > "$T/gt/seqmap.txt"
   || die "track: $(tail -3 "$T/err")"
 "$NOVA" viz --gt "$T/gt" --results "$T/res" --out "$T/v" >/dev/null 2>"$T/err" || die "viz: $(cat "$T/err")"
 
-# Two frames: the one with the most events, and the one with the most GT boxes besides it.
+# Two frames: the one with the most kinds of event (then the most events), and the one with the
+# most GT boxes besides it.
 read -r F1 F2 < <("$PY" - "$T/v/index.html" <<'EOF'
 import collections, json, re, sys
 html = open(sys.argv[1]).read()
 d = json.loads(re.search(r'id="nova-data">(.*?)</script>', html, re.S).group(1))
 n = collections.Counter(e["f"] for e in d["events"])
-f1 = n.most_common(1)[0][0]
+kinds = collections.defaultdict(set)
+for e in d["events"]:
+    kinds[e["f"]].add(e["k"])
+f1 = max(n, key=lambda f: (len(kinds[f]), n[f]))
 f2 = max((f for f in d["frames"] if f["f"] != f1), key=lambda f: len(f["gt"]))["f"]
 print(f1, f2)
 EOF

@@ -75,6 +75,12 @@ const char* scene_event_key(SceneEventKind kind) {
 }
 
 std::string keep_sequences_with_results(KittiEvalData& data, const std::string& required) {
+  // An unknown sequence is named against the whole seqmap, before any is dropped.
+  if (!required.empty() && std::none_of(data.sequences.begin(), data.sequences.end(),
+                                        [&](const KittiSequenceFiles& s) { return s.seqmap.name == required; }))
+    throw Error((fs::path(data.gt_dir) / "seqmap.txt").string() + ": no sequence '" + required +
+                "' (sequences: " + sequence_list(data) + ")");
+  const size_t listed = data.sequences.size();
   std::string dropped;
   std::vector<KittiSequenceFiles> kept;
   for (auto& s : data.sequences) {
@@ -91,8 +97,8 @@ std::string keep_sequences_with_results(KittiEvalData& data, const std::string& 
   // The loader's notes only name missing result files, which are now not evaluated at all.
   data.notes.clear();
   if (dropped.empty()) return "";
-  return "evaluated the " + std::to_string(data.sequences.size()) +
-         " sequences that have result files; no result file for " + dropped;
+  return "evaluated the " + std::to_string(data.sequences.size()) + " of " + std::to_string(listed) +
+         " seqmap sequences that have result files; no result file for " + dropped;
 }
 
 Scene collect_kitti_scene(const KittiEvalData& data, const KittiEvalOptions& opt, const SceneRequest& req) {

@@ -109,6 +109,14 @@ function heading(b) {
   cx.beginPath(); cx.moveTo(X(b[2]), Y(b[3]));
   cx.lineTo(X(b[2] + Math.cos(b[6]) * b[4] / 2), Y(b[3] + Math.sin(b[6]) * b[4] / 2)); cx.stroke();
 }
+// A callout's label: short, so that labels do not hide the boxes (the side panel has the full text).
+function shortLabel(e) {
+  if (e.k === "ids") return "IDS gt " + e.gt + ": " + e.prev + " -> " + e.tr;
+  if (e.k === "frag") return "FRAG gt " + e.gt;
+  if (e.k === "fp") return "FP " + e.tr;
+  if (e.k === "miss") return "miss gt " + e.gt;
+  return "class " + e.tr + " -> " + e.c;
+}
 function font(px, bold) { cx.font = (bold ? "bold " : "") + px + "px Helvetica, Arial, sans-serif"; }
 
 function draw() {
@@ -161,24 +169,25 @@ function draw() {
   font(10); cx.fillStyle = "#555";
   fr.gt.forEach(function (b) { cx.fillText("gt " + b[0], X(b[2]) + 7, Y(b[3]) + 14); });
   // Callouts: a ring at the box, a leader and a label, stacked so that labels do not overlap.
-  var taken = [];
+  var taken = [], rings = {};
   (evAt[fr.f] || []).forEach(function (i) {
     var e = D.events[i];
     if (!show[e.k]) return;
-    var c = D.colours.events[e.k], x = X(e.u), y = Y(e.v), r = Math.max(13, 3 * view.s);
+    var at = e.u + "," + e.v, nth = rings[at] = (rings[at] || 0) + 1;  // rings at one box nest
+    var c = D.colours.events[e.k], x = X(e.u), y = Y(e.v), r = Math.max(13, 3 * view.s) + 5 * (nth - 1);
     cx.strokeStyle = c; cx.lineWidth = 3; cx.beginPath(); cx.arc(x, y, r, 0, 2 * Math.PI); cx.stroke();
-    font(12, true);
-    var tw = Math.ceil(cx.measureText(e.t).width) + 10, lx = Math.round(x + r + 8), ly = Math.round(y - r - 10);
+    font(11, true);
+    var text = shortLabel(e), tw = Math.ceil(cx.measureText(text).width) + 10, lx = Math.round(x + r + 8), ly = Math.round(y - r - 10);
     if (lx + tw > w) lx = Math.max(2, Math.round(x - r - 8 - tw));
     for (var k = 0; k < taken.length; k++) {
       var t = taken[k];
-      if (lx < t[0] + t[2] && lx + tw > t[0] && ly < t[1] + 22 && ly + 22 > t[1]) { ly = t[1] + 24; k = -1; }
+      if (lx < t[0] + t[2] && lx + tw > t[0] && ly < t[1] + 18 && ly + 18 > t[1]) { ly = t[1] + 20; k = -1; }
     }
     taken.push([lx, ly, tw]);
     cx.lineWidth = 2; cx.beginPath(); cx.moveTo(x + (lx > x ? r : -r) * 0.7, y - r * 0.7);
-    cx.lineTo(lx > x ? lx : lx + tw, ly + 11); cx.stroke();
-    cx.fillStyle = "#ffffff"; cx.fillRect(lx, ly, tw, 22); cx.strokeRect(lx, ly, tw, 22);
-    cx.fillStyle = "#222"; cx.fillText(e.t, lx + 5, ly + 15);
+    cx.lineTo(lx > x ? lx : lx + tw, ly + 9); cx.stroke();
+    cx.fillStyle = "#ffffff"; cx.fillRect(lx, ly, tw, 18); cx.strokeRect(lx, ly, tw, 18);
+    cx.fillStyle = "#222"; cx.fillText(text, lx + 5, ly + 13);
   });
   drawStrip();
   panel();
