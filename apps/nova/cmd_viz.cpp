@@ -2,12 +2,14 @@
 // bird's-eye view — GT and tracked boxes, tails, the ego vehicle, and callouts where the
 // evaluator's own best-MOTA pass saw an ID switch, fragmentation, false positive or miss — plus
 // one SVG per shown frame (OUT/frames/<seq>_<frame>.svg) for papers.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "cli.hpp"
 #include "eval_options.hpp"
+#include "v2x_eval_inputs.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/output_folder.hpp"
 #include "nova/viz/scene_events.hpp"
@@ -33,6 +35,61 @@ nova::SceneRequest parse_frames(const std::string& text, nova::SceneRequest req)
   return req;
 }
 
+std::string config_path(const nova::cli::Args& args, const std::string& protocol) {
+  return args.has("config") ? args.get("config") : "configs/" + protocol + ".yaml";
+}
+
+nova::Scene kitti_scene(const nova::cli::Args& args, const nova::SceneRequest& req, std::string& note) {
+  const nova::DatasetPreset preset = nova::cli::preset_or_default(config_path(args, "kitti"), "configs/kitti.yaml",
+                                                                  nova::cli::builtin_kitti_split(), "viz");
+  nova::KittiEvalOptions opt;
+  nova::cli::read_kitti_eval_section(preset, opt);
+  if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
+  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
+  opt.summation = nova::cli::summation_of(args.get("score-sum"));
+  opt.per_sequence = false;
+  opt.hota = false;
+  nova::KittiEvalData data = nova::load_kitti_eval_data(args.get("gt"), args.get("results"));
+  note = nova::keep_sequences_with_results(data, req.sequence);
+  return nova::collect_kitti_scene(data, opt, req);
+}
+
+// V2X-Seq-SPD as `nova eval --protocol v2x` reads it; like KITTI, only the sequences that have a
+// result folder are evaluated.
+nova::Scene v2x_scene(const nova::cli::Args& args, const nova::SceneRequest& req, std::string& note) {
+  const nova::DatasetPreset preset = nova::cli::preset_or_default(config_path(args, "v2x"), "configs/v2x.yaml",
+                                                                  nova::cli::builtin_v2x_split(), "viz");
+  nova::LidarEvalOptions opt;
+  if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
+  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
+  opt.summation = nova::cli::summation_of(args.get("score-sum"));
+  opt.per_sequence = false;
+  opt.hota = false;
+  const auto all = nova::cli::read_v2x_ground_truth(args.get("gt"), preset.split);
+  const std::string where = nova::v2x_vehicle_side_dir(args.get("gt")) + "/data_info.json";
+  const fs::path res_dir = args.get("results");
+  if (!fs::is_directory(res_dir)) throw nova::Error(res_dir.string() + ": results folder not found");
+  std::vector<nova::V2xSequence> tracked;
+  std::string dropped, names;
+  for (const auto& g : all) names += (names.empty() ? "" : ", ") + g.sequence.name;
+  if (!req.sequence.empty() &&
+      std::none_of(all.begin(), all.end(), [&](const nova::V2xSequence& g) { return g.sequence.name == req.sequence; }))
+    throw nova::Error(where + ": no sequence '" + req.sequence + "' (sequences: " + names.substr(0, 120) + ")");
+  for (const auto& g : all) {
+    if (fs::is_directory(res_dir / g.sequence.name)) tracked.push_back(g);
+    else if (g.sequence.name == req.sequence)
+      throw nova::Error((res_dir / g.sequence.name).string() + ": no result folder for sequence " + req.sequence);
+    else dropped += (dropped.empty() ? "" : ", ") + g.sequence.name;
+  }
+  if (tracked.empty()) throw nova::Error(res_dir.string() + ": no result folder for any sequence of " + where);
+  if (!dropped.empty()) note = "evaluated the sequences that have result folders; none for " + dropped;
+  std::vector<std::string> unused_notes;  // about missing folders, which are not evaluated here
+  const auto results = nova::cli::read_v2x_results(res_dir.string(), tracked, preset.split, unused_notes);
+  std::vector<nova::Sequence> gt;
+  for (const auto& g : tracked) gt.push_back(g.sequence);
+  return nova::collect_lidar_scene("v2x", where, gt, results, preset.split.classes(), opt, req);
+}
+
 int run_viz(int argc, char** argv) {
   nova::cli::Args args("viz",
                        "Write a self-contained HTML viewer of one tracked sequence in bird's-eye view (OUT/index.html:\n"
@@ -41,13 +98,15 @@ int run_viz(int argc, char** argv) {
                        "switches that the evaluator's own matching saw at each class's best-MOTA threshold), and\n"
                        "one SVG per frame (OUT/frames/<seq>_<frame>.svg). Open index.html#frame=N for frame N.\n"
                        "Keys: Left/Right frame (Shift: 10), PageUp/PageDown or p/n event, Home/End, space play.");
-  args.option("gt", "DIR", "ground truth: DIR/seqmap.txt and DIR/label_02/<seq>.txt", std::nullopt, true)
-      .option("results", "DIR", "tracker output: DIR/<seq>.txt in KITTI tracking result format", std::nullopt, true)
+  args.option("gt", "DIR", "ground truth: kitti DIR/seqmap.txt + DIR/label_02/; v2x the dataset root (data_info.json)",
+              std::nullopt, true)
+      .option("results", "DIR", "tracker output: kitti DIR/<seq>.txt (KITTI tracking format); v2x DIR/<seq>/<frame>.json",
+              std::nullopt, true)
       .option("out", "DIR", "output folder (index.html, frames/)", std::nullopt, true)
       .option("seq", "NAME", "sequence to show (default: the first tracked sequence of the seqmap)")
       .option("frames", "FIRST:LAST", "frames to show and write SVGs for, inclusive (default: all)")
-      .option("protocol", "NAME", "evaluation protocol whose matching is shown: kitti", "kitti")
-      .option("config", "FILE", "dataset preset (its optional eval: section, as nova eval reads it)", "configs/kitti.yaml")
+      .option("protocol", "NAME", "evaluation protocol whose matching is shown: kitti or v2x", "kitti")
+      .option("config", "FILE", "dataset preset: classes, kitti's optional eval: section (default configs/<protocol>.yaml)")
       .option("iou", "THR", "3D IoU a match needs (default: the preset's eval.iou_threshold, else 0.25)")
       .option("score-sum", "MODE", "track-mean summation, as nova eval: sequential or compensated", "sequential")
       .option("tail", "N", "frames of trajectory tail behind each track", "10")
@@ -56,8 +115,8 @@ int run_viz(int argc, char** argv) {
 
   // Everything is checked and rendered in memory before anything is written.
   const std::string protocol = args.get("protocol");
-  if (protocol != "kitti")
-    throw nova::Error("--protocol: '" + protocol.substr(0, 40) + "' is not supported by nova viz (supported: kitti)");
+  if (protocol != "kitti" && protocol != "v2x")
+    throw nova::Error("--protocol: '" + protocol.substr(0, 40) + "' is not supported by nova viz (supported: kitti, v2x)");
   const fs::path out_dir = args.get("out");
   std::error_code ec;
   if (fs::exists(out_dir, ec)) {
@@ -74,19 +133,8 @@ int run_viz(int argc, char** argv) {
   if (vopt.tail_frames < 0 || vopt.tail_frames > 1000)
     throw nova::Error("--tail: must be between 0 and 1000, got " + std::to_string(vopt.tail_frames));
 
-  const nova::DatasetPreset preset =
-      nova::cli::preset_or_default(args, "configs/kitti.yaml", nova::cli::builtin_kitti_split(), "viz");
-  nova::KittiEvalOptions opt;
-  nova::cli::read_kitti_eval_section(preset, opt);
-  if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
-  if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
-  opt.summation = nova::cli::summation_of(args.get("score-sum"));
-  opt.per_sequence = false;
-  opt.hota = false;
-
-  nova::KittiEvalData data = nova::load_kitti_eval_data(args.get("gt"), args.get("results"));
-  const std::string note = nova::keep_sequences_with_results(data, req.sequence);  // printed once all went well
-  const nova::Scene scene = nova::collect_kitti_scene(data, opt, req);
+  std::string note;
+  const nova::Scene scene = protocol == "kitti" ? kitti_scene(args, req, note) : v2x_scene(args, req, note);
   const auto files = nova::scene_viewer_files(scene, vopt);
 
   if (args.get_flag("overwrite")) fs::remove_all(out_dir);
@@ -94,8 +142,8 @@ int run_viz(int argc, char** argv) {
 
   if (!note.empty()) std::fprintf(stderr, "nova viz: note: %s\n", note.c_str());
   const int first = scene.frames.front().frame, last = scene.frames.back().frame;
-  std::printf("nova viz: %s sequence %s frames %d:%d, iou %g: %zu events\n", scene.protocol.c_str(),
-              scene.sequence.c_str(), first, last, opt.iou_threshold, scene.events.size());
+  std::printf("nova viz: %s sequence %s frames %d:%d: %zu events\n", scene.protocol.c_str(), scene.sequence.c_str(),
+              first, last, scene.events.size());
   for (const auto& c : scene.classes)
     std::printf("  %-10s best-MOTA threshold %-10.4g shown: IDS %ld FRAG %ld FP %ld FN %ld   all evaluated sequences: "
                 "IDS %ld FRAG %ld FP %ld FN %ld\n",

@@ -9,6 +9,7 @@
 
 #include "cli.hpp"
 #include "eval_options.hpp"
+#include "v2x_eval_inputs.hpp"
 #include "report_targets.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
@@ -24,7 +25,7 @@ using nova::cli::summation_of;
 
 nova::DatasetPreset preset_or_default(const nova::cli::Args& args, const std::string& default_path,
                                       const nova::ClassSplit& fallback) {
-  return nova::cli::preset_or_default(args, default_path, fallback, "eval");
+  return nova::cli::preset_or_default(args.get("config"), default_path, fallback, "eval");
 }
 
 void add_report_options(nova::cli::Args& args) {
@@ -82,65 +83,6 @@ int run_kitti(int argc, char** argv) {
   return 0;
 }
 
-// V2X results as `nova track --dataset v2x` writes them: RESULTS/<sequence_id>/<frame_id>.json,
-// label objects with "track_id" and "score". A missing frame file has no predictions.
-std::vector<nova::SequenceResult> read_v2x_results(const std::string& dir, const std::vector<nova::V2xSequence>& gt,
-                                                   const nova::ClassSplit& split, std::vector<std::string>& notes) {
-  std::vector<nova::SequenceResult> out;
-  for (const auto& g : gt) {
-    nova::SequenceResult r;
-    r.name = g.sequence.name;
-    r.frames.resize(g.frames.size());
-    if (!fs::is_directory(fs::path(dir) / r.name))
-      notes.push_back("sequence " + r.name + ": no result folder " + (fs::path(dir) / r.name).string() +
-                      " (evaluated as a sequence without predictions)");
-    std::map<std::string, int> named_ids;
-    for (size_t t = 0; t < g.frames.size(); ++t) {
-      const std::string path = (fs::path(dir) / r.name / (g.frames[t].frame_id + ".json")).string();
-      if (!fs::exists(path)) continue;
-      const auto ids = nova::read_v2x_labels(path, split, static_cast<int>(t), named_ids);
-      const auto dets = nova::read_v2x_detections(path, split, static_cast<int>(t));
-      for (size_t k = 0; k < dets.size() && k < ids.size(); ++k) r.frames[t].push_back({ids[k].track_id, dets[k]});
-    }
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
-// V2X ground truth without detections: data_info.json grouped by sequence (frames ordered by
-// point-cloud timestamp, then frame id, as the V2X reader orders them) and the label files.
-std::vector<nova::V2xSequence> read_v2x_ground_truth(const std::string& dir, const nova::ClassSplit& split) {
-  const fs::path side(nova::v2x_vehicle_side_dir(dir));
-  const std::string info_path = (side / "data_info.json").string();
-  auto info = nova::read_v2x_data_info(info_path);
-  if (info.empty()) throw nova::Error(info_path + ": lists no frames");
-  std::stable_sort(info.begin(), info.end(), [](const nova::V2xFrameInfo& a, const nova::V2xFrameInfo& b) {
-    if (a.sequence_id != b.sequence_id) return a.sequence_id < b.sequence_id;
-    if (a.pointcloud_timestamp != b.pointcloud_timestamp) return a.pointcloud_timestamp < b.pointcloud_timestamp;
-    return a.frame_id < b.frame_id;
-  });
-  std::vector<nova::V2xSequence> out;
-  std::map<std::string, int> named_ids;
-  for (const auto& f : info) {
-    if (out.empty() || out.back().sequence.name != f.sequence_id) {
-      out.emplace_back();
-      out.back().sequence.name = f.sequence_id;
-      out.back().sequence.has_gt = true;
-      named_ids.clear();
-    }
-    nova::V2xSequence& vs = out.back();
-    const int t = static_cast<int>(vs.frames.size());
-    const std::string rel = f.label_lidar_std_path.empty() ? "label/lidar/" + f.frame_id + ".json" : f.label_lidar_std_path;
-    const std::string path = (side / rel).string();
-    if (!fs::exists(path)) throw nova::Error(info_path + ": frame " + f.frame_id + ": missing label file " + path);
-    vs.frames.push_back(f);
-    vs.sequence.gt.push_back(nova::read_v2x_labels(path, split, t, named_ids));
-    vs.sequence.frames.push_back(nova::Frame{t, {}});
-    vs.sequence.num_frames = t + 1;
-  }
-  return out;
-}
-
 int run_v2x(int argc, char** argv) {
   nova::cli::Args args("eval --protocol v2x",
                        "V2X-Seq-SPD (vehicle side) with the AB3DMOT protocol on LiDAR-frame boxes: per class of the\n"
@@ -155,20 +97,16 @@ int run_v2x(int argc, char** argv) {
   add_report_options(args);
   if (!args.parse(argc, argv)) return 0;
   nova::cli::check_report_targets(args);
-  const nova::ClassSplit spd_split(
-      {"car", "van", "pedestrian", "motorcyclist", "bus", "truck", "cyclist", "tricyclist"},
-      {{"person_sitting", "pedestrian"}}, {"car", "van", "pedestrian", "motorcyclist"},
-      {"bus", "truck", "cyclist", "tricyclist"});
-  const nova::DatasetPreset preset = preset_or_default(args, "configs/v2x.yaml", spd_split);
+  const nova::DatasetPreset preset = preset_or_default(args, "configs/v2x.yaml", nova::cli::builtin_v2x_split());
   nova::LidarEvalOptions opt;
   opt.iou_threshold = args.get_double("iou");
   if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
   opt.per_sequence = !args.get_flag("no-per-sequence");
   opt.summation = summation_of(args.get("score-sum"));
-  const auto gt = read_v2x_ground_truth(args.get("gt"), preset.split);
+  const auto gt = nova::cli::read_v2x_ground_truth(args.get("gt"), preset.split);
   std::vector<std::string> notes;
   if (!fs::is_directory(args.get("results"))) throw nova::Error(args.get("results") + ": results folder not found");
-  const auto results = read_v2x_results(args.get("results"), gt, preset.split, notes);
+  const auto results = nova::cli::read_v2x_results(args.get("results"), gt, preset.split, notes);
   std::fprintf(stderr, "nova eval: protocol v2x, gt %s, results %s, config %s, iou %g\n", args.get("gt").c_str(),
                args.get("results").c_str(), preset.path.c_str(), opt.iou_threshold);
   std::vector<nova::Sequence> gt_seqs;

@@ -7,9 +7,8 @@
 
 namespace nova::cli {
 
-DatasetPreset preset_or_default(const Args& args, const std::string& default_path, const ClassSplit& fallback,
+DatasetPreset preset_or_default(const std::string& path, const std::string& default_path, const ClassSplit& fallback,
                                 const std::string& command) {
-  const std::string path = args.get("config");
   if (std::filesystem::exists(path) || path != default_path) return load_preset(path);
   std::fprintf(stderr, "nova %s: note: %s not found; using the built-in class split\n", command.c_str(), path.c_str());
   DatasetPreset p;
@@ -38,6 +37,13 @@ const ClassSplit& builtin_kitti_split() {
   static const ClassSplit split({"car", "pedestrian", "cyclist"},
                                 {{"van", "car"}, {"truck", "car"}, {"tram", "car"}, {"person_sitting", "pedestrian"}},
                                 {"car", "cyclist"}, {"pedestrian"});
+  return split;
+}
+
+const ClassSplit& builtin_v2x_split() {
+  static const ClassSplit split({"car", "van", "pedestrian", "motorcyclist", "bus", "truck", "cyclist", "tricyclist"},
+                                {{"person_sitting", "pedestrian"}}, {"car", "van", "pedestrian", "motorcyclist"},
+                                {"bus", "truck", "cyclist", "tricyclist"});
   return split;
 }
 

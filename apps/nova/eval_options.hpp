@@ -9,9 +9,9 @@
 
 namespace nova::cli {
 
-// The preset at --config; the built-in `fallback` split when the default preset path is absent
-// (a run from outside the source tree), with a note on stderr naming `command`.
-DatasetPreset preset_or_default(const Args& args, const std::string& default_path, const ClassSplit& fallback,
+// The preset at `path` (--config); the built-in `fallback` split when `path` is the default and
+// absent (a run from outside the source tree), with a note on stderr naming `command`.
+DatasetPreset preset_or_default(const std::string& path, const std::string& default_path, const ClassSplit& fallback,
                                 const std::string& command);
 
 // --score-sum: "sequential" or "compensated".
@@ -20,7 +20,8 @@ ScoreSummation summation_of(const std::string& value);
 // The preset's optional `eval:` section (docs/design.md §3: unknown keys are errors).
 void read_kitti_eval_section(const DatasetPreset& preset, KittiEvalOptions& options);
 
-// The KITTI classes and Base/Novel split when no preset is found.
+// The KITTI / V2X-Seq-SPD classes and Base/Novel splits when no preset is found.
 const ClassSplit& builtin_kitti_split();
+const ClassSplit& builtin_v2x_split();
 
 }  // namespace nova::cli

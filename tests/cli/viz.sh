@@ -83,5 +83,21 @@ check untracked_seq "no result file for sequence 0002" viz untracked_seq --gt "$
 check protocol "'lidar' is not supported by nova viz" viz protocol --gt "$kitti" --results "$T/res" --protocol lidar
 check tail "--tail: must be between 0 and 1000" viz tail --gt "$kitti" --results "$T/res" --tail -1
 "$NOVA" viz --help | grep -q -- '--frames' || { echo "FAIL --help"; fail=1; }
+
+# V2X-Seq-SPD (simulated, LiDAR boxes): the same counts as nova eval --protocol v2x.
+"$NOVA" simulate --preset configs/sim/v2x.yaml --format v2x --out "$T/v2x" --scenes 1 --quiet || die "simulate v2x"
+"$NOVA" track --config configs/v2x.yaml --dataset v2x --data "$T/v2x" --detector sim_ov --scorer kinematic --out "$T/v2xres" \
+  >/dev/null 2>&1 || die "track v2x"
+"$NOVA" viz --protocol v2x --gt "$T/v2x" --results "$T/v2xres" --out "$T/v2xv" >"$T/v2x.out" 2>&1 || die "viz v2x: $(cat "$T/v2x.out")"
+[ -s "$T/v2xv/index.html" ] && [ -s "$T/v2xv/frames/0000_000000.svg" ] || die "v2x viewer files"
+"$NOVA" eval --protocol v2x --gt "$T/v2x" --results "$T/v2xres" --no-per-sequence >"$T/v2xeval.txt" 2>/dev/null || die "eval v2x"
+while read -r cls ids frag fp fn; do
+  awk -v c="$cls" -v want="$ids $frag $fp $fn" 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i }
+    $1 == c { got = $col["IDS"] " " $col["FRAG"] " " $col["FP"] " " $col["FN"]; found = 1
+              if (got != want) { print "FAIL v2x " c ": viz " want ", eval " got; exit 1 } }
+    END { if (!found) { print "FAIL v2x " c ": not in eval table"; exit 1 } }' "$T/v2xeval.txt" || fail=1
+done < <(sed -n 's/^  \([a-z]*\) .*all evaluated sequences: IDS \([0-9]*\) FRAG \([0-9]*\) FP \([0-9]*\) FN \([0-9]*\)$/\1 \2 \3 \4 \5/p' "$T/v2x.out")
+echo "ok   v2x: viz counts as nova eval's"
+check v2x_unknown_seq "no sequence '77'" viz v2x_unknown_seq --protocol v2x --gt "$T/v2x" --results "$T/v2xres" --seq 77
 [ $fail -eq 0 ] && echo PASS
 exit $fail

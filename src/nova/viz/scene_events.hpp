@@ -5,10 +5,12 @@
 // viewer shows exactly what the protocol counted, not a re-implementation of it.
 //
 // BEV coordinates: u to the right, v forward, the ego sensor at the origin of every frame (each
-// frame in its own ego frame; no ego-motion compensation). KITTI camera boxes: u = x, v = z.
+// frame in its own ego frame; no ego-motion compensation). KITTI camera boxes: u = x, v = z;
+// LiDAR boxes (V2X): u = −y, v = x.
 #include <string>
 #include <vector>
 
+#include "nova/eval/clear_mot_lidar.hpp"
 #include "nova/eval/kitti_protocol.hpp"
 
 namespace nova {
@@ -88,5 +90,11 @@ std::string keep_sequences_with_results(KittiEvalData& data, const std::string& 
 // of the best-MOTA pass and collects the requested sequence and frames. Throws nova::Error for an
 // unknown sequence (naming the seqmap and the sequences) or frames outside the sequence.
 Scene collect_kitti_scene(const KittiEvalData& data, const KittiEvalOptions& options, const SceneRequest& request);
+
+// The same for the AB3DMOT protocol on LiDAR-frame boxes (V2X-Seq-SPD: `protocol` "v2x"), over
+// `classes`; frames are the sequence's frame indices. `where` names the ground truth in errors.
+Scene collect_lidar_scene(const std::string& protocol, const std::string& where, const std::vector<Sequence>& gt,
+                          const std::vector<SequenceResult>& results, const std::vector<std::string>& classes,
+                          const LidarEvalOptions& options, const SceneRequest& request);
 
 }  // namespace nova
