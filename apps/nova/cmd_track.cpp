@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "nova/assoc/pair_log.hpp"
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
@@ -40,9 +41,10 @@ int run_track(int argc, char** argv) {
   if (args.has("scorer-opt")) nova::parse_scorer_options(args.get("scorer-opt"), "nova track: --scorer-opt", ctx.options);
   nova::ScorerSetup setup = nova::make_scorer(args.get("scorer"), ctx);
   auto* fused = dynamic_cast<nova::PriorFusedScorer*>(setup.scorer.get());
+  nova::PairLog pair_log;
   if (args.has("pair-log")) {
     if (!fused) throw nova::Error("--pair-log: needs a scorer on a prior (the lm scorer with lm.kinematic_prior)");
-    fused->keep_pair_log(true);
+    fused->set_observer(pair_log.observer());
   }
 
   // Read (and validate) all input before printing anything, so bad input gets one line of error.
@@ -75,6 +77,7 @@ int run_track(int argc, char** argv) {
   long frames = 0;
   for (const nova::Sequence& seq : sequences) {
     const auto t0 = std::chrono::steady_clock::now();
+    pair_log.begin_sequence(seq.name);
     results.push_back(tracker.run(seq));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     track_s += s;
@@ -95,7 +98,7 @@ int run_track(int argc, char** argv) {
     std::fprintf(stderr, "# %s\n", changed.c_str());
   format->write_results(args.get("out"), args.get("data"), results);
   if (args.has("pair-log"))
-    nova::write_file_atomic(args.get("pair-log"), nova::PriorFusedScorer::pair_log_header() + fused->pair_log());
+    nova::write_file_atomic(args.get("pair-log"), nova::PairLog::header() + pair_log.rows());
   if (!quiet)
     std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
                sequences.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "nova/assoc/kinematic_scorer.hpp"
+#include "nova/assoc/pair_log.hpp"
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/track/tracker.hpp"
@@ -203,20 +204,22 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
   EXPECT_GT(matched_x(*strong, frames()), prior_x);
   // Veto: the refiner says a clear No to A and B; track 1 is lost, two new tracks are born.
   auto veto = fused([](int id, double x) { return id == 1 && x > 11.5 ? 0.01 : 1.0; }, PriorFusion{0.0, 0.05});
-  veto->keep_pair_log(true);
+  PairLog log;
+  log.begin_sequence("s");
+  veto->set_observer(log.observer());
   const auto out = run(*veto, frames());
   // One row per asked cell: frame 1 (det 0, kept), frame 2 (A and B, both vetoed at p_yes 0.01).
   std::vector<std::string> rows;
-  for (std::size_t at = 0, nl; (nl = veto->pair_log().find('\n', at)) != std::string::npos; at = nl + 1)
-    rows.push_back(veto->pair_log().substr(at, nl - at));
-  ASSERT_EQ(rows.size(), 3u) << veto->pair_log();
+  for (std::size_t at = 0, nl; (nl = log.rows().find('\n', at)) != std::string::npos; at = nl + 1)
+    rows.push_back(log.rows().substr(at, nl - at));
+  ASSERT_EQ(rows.size(), 3u) << log.rows();
   EXPECT_EQ(rows[0].rfind("s,1,1,0,car,", 0), 0u) << rows[0];
   EXPECT_NE(rows[0].find(",1.000000,0,"), std::string::npos) << rows[0];  // p_refiner 1, not vetoed
   EXPECT_EQ(rows[1].rfind("s,2,1,0,car,", 0), 0u) << rows[1];
   EXPECT_NE(rows[1].find(",0.010000,1,"), std::string::npos) << rows[1];
   EXPECT_NE(rows[2].find(",0.010000,1,"), std::string::npos) << rows[2];
   EXPECT_NE(rows[2].find(",12.600,0.300"), std::string::npos) << rows[2];  // B's centre
-  EXPECT_EQ(std::string(PriorFusedScorer::pair_log_header()).substr(0, 24), "sequence,frame,track_id,");
+  EXPECT_EQ(std::string(PairLog::header()).substr(0, 24), "sequence,frame,track_id,");
   EXPECT_EQ(veto->stats().vetoed, 2);
   EXPECT_EQ(veto->stats().refined, 3);  // frame 1: the one cell; frame 2: A and B
   EXPECT_EQ(veto->run_summary(), "table scored 3 pairs the kinematic scorer accepted and vetoed 2 (66.7 %)");

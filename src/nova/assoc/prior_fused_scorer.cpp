@@ -31,12 +31,7 @@ PriorFusedScorer::PriorFusedScorer(std::unique_ptr<PairScorer> prior, std::uniqu
   if (const std::string e = prior_fusion_error(fusion_); !e.empty()) throw Error("prior fusion: " + e);
 }
 
-const char* PriorFusedScorer::pair_log_header() {
-  return "sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y\n";
-}
-
 void PriorFusedScorer::begin_sequence(const std::string& name) {
-  sequence_ = name;
   prior_->begin_sequence(name);
   refiner_->begin_sequence(name);
 }
@@ -79,16 +74,8 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       const double m = margin(scores.at(r, c), thr);
       const bool veto = q < fusion_.veto && m <= fusion_.veto_margin;
       scores.set_confidence(r, c, static_cast<float>(q));  // the LM's judgement, kept for hit credit
-      if (log_on_) {
-        const Track& t = *req.tracks[r];
-        const Detection& d = req.detections[c];
-        char row[256];
-        std::snprintf(row, sizeof row, ",%d,%d,%d,%s,%.6f,%.6f,%d,%.3f,%.3f,%.3f,%.3f\n", req.frame, t.id, c,
-                      d.label.c_str(), scores.at(r, c), q, veto ? 1 : 0, t.predicted.x, t.predicted.y,
-                      d.box.x, d.box.y);
-        log_ += sequence_;
-        log_ += row;
-      }
+      if (observer_)
+        observer_(RefinedCell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, veto});
       if (veto) {
         vetoed_col_[c] = 1;
         scores.clear(r, c);

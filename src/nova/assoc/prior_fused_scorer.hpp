@@ -19,6 +19,7 @@
 // (PairScores::confidence), so the tracker can credit a match by it (tracker hit_credit: p_yes). Everything a refiner's p_yes adds to the
 // motion prior is measured against the prior alone (docs/lm_tracking.md).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,17 @@ struct PriorFusion {
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);
+
+// One cell the refiner was asked about, as observers see it (valid during the call only).
+struct RefinedCell {
+  int frame = 0;
+  const Track& track;           // the row's track (Track::predicted = the prior's prediction)
+  int column = 0;               // the detection's column among the frame's scored detections
+  const Detection& detection;
+  double p_prior = 0, p_refiner = 0;
+  bool vetoed = false;
+};
+using RefinedCellObserver = std::function<void(const RefinedCell&)>;
 
 // Per-run counts of what the refiner did (cells of the prior it was asked about, and changed).
 struct PriorFusionStats {
@@ -76,16 +88,10 @@ class PriorFusedScorer : public PairScorer {
 
   const PriorFusionStats& stats() const { return stats_; }
 
-  // Keeps one CSV row per cell the refiner was asked about (`nova track --pair-log`), for
-  // studying its decisions against ground truth:
-  //   sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y
-  // detection = the column (the frame's detection after the tracker's score filter), track_* =
-  // the prior's predicted centre, det_* = the detection's centre [m].
-  void keep_pair_log(bool on) { log_on_ = on; }
-  const std::string& pair_log() const { return log_; }
-  static const char* pair_log_header();
-  PairScorer& prior() { return *prior_; }
-  PairScorer& refiner() { return *refiner_; }
+  // Called for every cell the refiner judged, after the veto decision (`nova track --pair-log`
+  // attaches a PairLog, assoc/pair_log.hpp); none = no calls.
+  void set_observer(RefinedCellObserver observer) { observer_ = std::move(observer); }
+  PairScorer& refiner() { return *refiner_; }  // bench track times the refiner alone
 
  private:
   std::unique_ptr<PairScorer> prior_, refiner_;
@@ -95,9 +101,7 @@ class PriorFusedScorer : public PairScorer {
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
-  bool log_on_ = false;
-  std::string sequence_;   // for the pair log
-  std::string log_;
+  RefinedCellObserver observer_;
 };
 
 }  // namespace nova

@@ -203,12 +203,27 @@ int Tracker::solve(const std::vector<float>& p_cells, const std::vector<std::uin
   return counted;
 }
 
+// One frame, as the paper's §III loop (docs/design.md §1.5): each stage below is one call.
 const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
   frame_stats_ = FrameStats{};
   ++frame_count_;
   out_.clear();
+  select_detections(frame);
+  std::vector<Match> matches;
+  if (predict_tracks(frame.index)) associate(frame.index, matches);
+  frame_stats_.matches = static_cast<int>(matches.size());
+  std::vector<char> det_matched(dets_.size(), 0);
+  update_tracks(matches, det_matched);
+  prune_tracks();
+  spawn_tracks(det_matched);
+  report_tracks(frame.index);
+  frame_stats_.reported = static_cast<int>(out_.size());
+  run_stats_.add(frame_stats_);
+  return out_;
+}
 
-  // 1. Detections that take part at all.
+// 1. The detections that take part at all: at or above their class's detection threshold.
+void Tracker::select_detections(const Frame& frame) {
   dets_.clear();
   frame_stats_.detections = static_cast<int>(frame.detections.size());
   for (const Detection& d : frame.detections) {
@@ -217,8 +232,11 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     dets_.back().frame = frame.index;
   }
   frame_stats_.used_detections = static_cast<int>(dets_.size());
+}
 
-  // 2. Predict, gate, score, assign.
+// 2. Every live track's box for this frame (Track::predicted): the tracker's own constant-velocity
+// filter when configured, then the scorer's predict hook. False when the scorer failed (counted).
+bool Tracker::predict_tracks(int frame_index) {
   track_ptrs_.clear();
   for (Track& t : tracks_) {
     if (config_.motion == MotionModel::ConstantVelocity) {
@@ -230,23 +248,23 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     track_ptrs_.push_back(&t);
   }
   frame_stats_.tracks = static_cast<int>(track_ptrs_.size());
-  std::vector<Match> matches;
-  bool predicted_ok = true;
   try {
-    scorer_.predict(track_ptrs_, frame.index);
+    scorer_.predict(track_ptrs_, frame_index);
   } catch (const FatalError&) {
     throw;
   } catch (const std::exception& e) {
-    predicted_ok = false;
     frame_stats_.scorer_failed = true;
     if (run_stats_.first_scorer_error.empty())
-      run_stats_.first_scorer_error = "frame " + std::to_string(frame.index) + ": " + e.what();
+      run_stats_.first_scorer_error = "frame " + std::to_string(frame_index) + ": " + e.what();
+    return false;
   }
-  if (predicted_ok) associate(frame.index, matches);
-  frame_stats_.matches = static_cast<int>(matches.size());
+  return true;
+}
 
-  // 3. Update matched tracks; age the others.
-  std::vector<char> track_matched(track_ptrs_.size(), 0), det_matched(dets_.size(), 0);
+// 3. Matched tracks take their detection (history, class vote, counters, motion update); the
+// others age by one miss.
+void Tracker::update_tracks(const std::vector<Match>& matches, std::vector<char>& det_matched) {
+  std::vector<char> track_matched(track_ptrs_.size(), 0);
   for (auto [r, c] : matches) {
     Track& t = *track_ptrs_[r];
     const Detection& d = dets_[c];
@@ -278,8 +296,10 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     ++t.misses;
     scorer_.on_miss(t);
   }
+}
 
-  // 4. Remove tracks with misses > max_age (before births, so their slots can be reused).
+// 4. Tracks with misses > max_age are removed (before births, so their slots can be reused).
+void Tracker::prune_tracks() {
   for (Track& t : tracks_) {
     if (t.misses > config_.for_class(t.label).max_age) {
       t.state = TrackState::Removed;
@@ -289,8 +309,11 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     }
   }
   std::erase_if(tracks_, [](const Track& t) { return t.state == TrackState::Removed; });
+}
 
-  // 5. Births from unmatched detections.
+// 5. Unmatched detections at or above their birth threshold start tracks (unless the scorer
+// vetoed them this frame).
+void Tracker::spawn_tracks(const std::vector<char>& det_matched) {
   for (std::size_t c = 0; c < dets_.size(); ++c) {
     if (det_matched[c]) continue;
     const Detection& d = dets_[c];
@@ -298,8 +321,11 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     if (!scorer_.may_start_track(c)) continue;
     new_track(d);
   }
+}
 
-  // 6. Emit.
+// 6. The frame's output: confirmed tracks (and lost ones where the class emits them), with the
+// class's score rule; tentative ones during AB3DMOT's warm-up frames.
+void Tracker::report_tracks(int frame_index) {
   for (Track& t : tracks_) {
     const ClassTrackerConfig& cc = config_.for_class(t.label);
     const bool confirmed = t.hits >= cc.min_hits || t.score_confirmed;
@@ -312,16 +338,13 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
     o.track_id = t.id;
     o.det = t.last;
     o.det.label = t.label;  // the track's class (track_class), not necessarily the last detection's
-    o.det.frame = frame.index;
+    o.det.frame = frame_index;
     // A lost track's last detection is stale; the motion state has moved on with the object.
     o.det.box = config_.report_state ? motion_[t.slot].box() : scorer_.report_box(t);
     o.det.score = reported_score(cc, t);
     if (t.misses > 0 && cc.lost_score) o.det.score = *cc.lost_score;
     out_.push_back(std::move(o));
   }
-  frame_stats_.reported = static_cast<int>(out_.size());
-  run_stats_.add(frame_stats_);
-  return out_;
 }
 
 SequenceResult Tracker::run(const Sequence& sequence) {

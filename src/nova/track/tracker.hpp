@@ -71,8 +71,16 @@ class Tracker {
   const TrackerConfig& config() const { return config_; }
 
  private:
-  double yes_threshold_for(const std::string& label) const;
+  // The stages of step(), in order (tracker.cpp).
+  void select_detections(const Frame& frame);
+  bool predict_tracks(int frame_index);
   void associate(int frame_index, std::vector<Match>& matches);
+  void update_tracks(const std::vector<Match>& matches, std::vector<char>& det_matched);
+  void prune_tracks();
+  void spawn_tracks(const std::vector<char>& det_matched);
+  void report_tracks(int frame_index);
+
+  double yes_threshold_for(const std::string& label) const;
   // One-to-one matches from a score matrix (rows = track_ptrs_, cols = dets_) under the gate,
   // the feasibility rule and the per-group assignment (groups_ as associate set them); returns
   // the gated evaluated cells.
