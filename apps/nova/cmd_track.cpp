@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "progress_line.hpp"
 #include "nova/assoc/pair_log.hpp"
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/assoc/scorer_registry.hpp"
@@ -74,8 +75,14 @@ int run_track(int argc, char** argv) {
   nova::Tracker tracker(setup.tracker, *setup.scorer);
   std::vector<nova::SequenceResult> results;
   double track_s = 0;
-  long frames = 0;
+  long frames = 0, total_frames = 0;
+  for (const nova::Sequence& seq : sequences) total_frames += static_cast<long>(seq.frames.size());
+  // A line per sequence where there are few (KITTI's 10 or 21); many scenes (nuScenes' 150) get
+  // only the live progress line on a terminal, and logs only the summary.
+  const bool per_sequence_lines = !quiet && sequences.size() <= 24;
+  nova::cli::ProgressLine progress("nova track", total_frames, "frames", !quiet);
   for (const nova::Sequence& seq : sequences) {
+    progress.update(frames, "sequence " + seq.name);
     const auto t0 = std::chrono::steady_clock::now();
     pair_log.begin_sequence(seq.name);
     results.push_back(tracker.run(seq));
@@ -84,10 +91,13 @@ int run_track(int argc, char** argv) {
     frames += static_cast<long>(seq.frames.size());
     long reported = 0;
     for (const auto& f : results.back().frames) reported += static_cast<long>(f.size());
-    if (!quiet)
+    if (per_sequence_lines) {
+      progress.finish();
       std::fprintf(stderr, "  %s: %zu frames, %ld boxes reported, %.1f ms\n", seq.name.c_str(), seq.frames.size(),
                    reported, s * 1e3);
+    }
   }
+  progress.finish();
   const auto& rs = tracker.run_stats();
   if (rs.scorer_failures > 0)
     std::fprintf(stderr, "nova track: warning: the scorer failed on %ld frames (first: %s); their tracks were left unmatched\n",
