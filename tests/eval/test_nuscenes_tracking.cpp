@@ -335,5 +335,76 @@ TEST(NuScenesTracking, DistanceMatchesSklearnFormula) {
   EXPECT_EQ(devkit_center_distance(a, a) >= 0, true);
 }
 
+
+// The best-MOTA pass's match log (nova viz) counts what the evaluator reports — TP, IDS, FP, FN,
+// FRAG — on noisy random scenes (misses, clutter, id changes, hidden-then-seen objects), and
+// logging changes no number.
+TEST(NuScenesTracking, MatchLogCountsTheBestPass) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0, 1);
+  std::vector<NuTrackingScene> scenes;
+  for (int sc = 0; sc < 3; ++sc) {
+    NuTrackingScene s;
+    s.name = "scene-" + std::to_string(sc);
+    for (int t = 0; t < 25; ++t) {
+      s.timestamps.push_back(500000LL * t);
+      std::vector<NuTrackingBox> g, p;
+      for (int k = 0; k < 6; ++k) {
+        const double x = 6.0 * k + 0.7 * t, y = 2.0 * sc;
+        if (u01(rng) < 0.9) g.push_back(box("g" + std::to_string(sc) + "_" + std::to_string(k), x, y, -1));
+        if (u01(rng) < 0.75) {
+          const int id = k + 10 * (t / (8 + k));  // ids change now and then
+          p.push_back(box("p" + std::to_string(id), x + 0.6 * (u01(rng) - 0.5), y + 0.6 * (u01(rng) - 0.5),
+                          0.2 + 0.7 * u01(rng)));
+        }
+      }
+      if (u01(rng) < 0.4) p.push_back(box("clutter" + std::to_string(t), 100 * u01(rng), 40, u01(rng)));
+      s.gt.push_back(g);
+      s.pred.push_back(p);
+    }
+    average_track_scores(s);
+    interpolate_tracks(s.gt, s.timestamps);
+    interpolate_tracks(s.pred, s.timestamps);
+    scenes.push_back(std::move(s));
+  }
+  NuClassMatchLog log;
+  const NuClassResult plain = evaluate_tracking_class(scenes, "car");
+  const NuClassResult r = evaluate_tracking_class(scenes, "car", tracking_nips_2019_config(), &log);
+  EXPECT_EQ(plain.amota, r.amota);
+  EXPECT_EQ(plain.best.mota, r.best.mota);
+  EXPECT_EQ(plain.hota.hota, r.hota.hota);
+  ASSERT_GE(r.best_index, 0);
+  EXPECT_EQ(log.threshold, r.best.confidence);
+  long tp = 0, ids = 0, fn = 0, fp = 0, frag = 0, ids_events = 0;
+  ASSERT_EQ(log.frames.size(), scenes.size());
+  for (size_t si = 0; si < scenes.size(); ++si) {
+    for (size_t t = 0; t < log.frames[si].size(); ++t) {
+      const NuFrameMatches& m = log.frames[si][t];
+      for (size_t i = 0; i < m.gt.size(); ++i) {
+        tp += m.gt_outcome[i] == NuGtOutcome::Matched;
+        ids += m.gt_outcome[i] == NuGtOutcome::Switched;
+        fn += m.gt_outcome[i] == NuGtOutcome::Missed;
+        EXPECT_EQ(m.gt_pred[i] >= 0, m.gt_outcome[i] != NuGtOutcome::Missed);
+        if (m.gt_pred[i] >= 0) EXPECT_LT(scenes[si].pred[t][m.gt_pred[i]].score, 2.0);  // a real index
+      }
+      for (const auto o : m.pred_outcome) fp += o == NuPredOutcome::FalsePositive;
+    }
+    for (const NuTrackEvent& e : log.events[si]) {
+      frag += e.kind == NuTrackEventKind::Fragmentation;
+      ids_events += e.kind == NuTrackEventKind::IdSwitch;
+      EXPECT_FALSE(e.previous_track_id.empty());
+    }
+  }
+  EXPECT_EQ(tp, r.best.tp);
+  EXPECT_EQ(ids, r.best.ids);
+  EXPECT_EQ(ids_events, r.best.ids);
+  EXPECT_EQ(fn, r.best.fn);
+  EXPECT_EQ(fp, r.best.fp);
+  EXPECT_EQ(frag, r.best.frag);
+  EXPECT_GT(r.best.ids, 0);
+  EXPECT_GT(r.best.frag, 0);
+  EXPECT_GT(r.best.fp, 0);
+}
+
 }  // namespace
 }  // namespace nova

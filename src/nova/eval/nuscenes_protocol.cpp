@@ -99,7 +99,10 @@ std::vector<NuTrackingScene> load_nuscenes_tracking_scenes(const NuScenesEvalOpt
     for (const auto& tok : index.scene_samples(*s)) {
       ++res.num_samples;
       ts.timestamps.push_back(index.sample(tok).timestamp);
-      const NuVec3& ego = index.lidar_top_pose(tok).translation;
+      const NuScenesEgoPose& pose = index.lidar_top_pose(tok);
+      const NuVec3& ego = pose.translation;
+      ts.ego_translation.push_back(pose.translation);
+      ts.ego_yaw.push_back(quaternion_yaw(pose.rotation));
       std::vector<RackBox> racks;
       std::vector<GtBox> gt;
       for (int ai : index.sample_annotations(tok)) {
@@ -113,6 +116,8 @@ std::vector<NuTrackingScene> load_nuscenes_tracking_scenes(const NuScenesEvalOpt
         g.box.name = name;
         g.box.translation = a.translation;
         g.box.score = -1;
+        g.box.size = a.size;
+        g.box.yaw = quaternion_yaw(a.rotation);
         g.num_pts = a.num_lidar_pts + a.num_radar_pts;
         gt.push_back(std::move(g));
       }
@@ -135,6 +140,8 @@ std::vector<NuTrackingScene> load_nuscenes_tracking_scenes(const NuScenesEvalOpt
         p.name = b.name;
         p.translation = b.translation;
         p.score = b.score;
+        p.size = b.size;
+        p.yaw = quaternion_yaw(b.rotation);
         pred.push_back(std::move(p));
       }
       // Predictions carry no point count (−1), so the points filter never drops them.

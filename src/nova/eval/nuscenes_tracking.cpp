@@ -57,12 +57,14 @@ struct Pass {
 // scores and the full GT × prediction BEV distance matrix (NaN at ≥ dist_th_tp).
 struct ClassFrame {
   std::vector<int> oids, hids;
+  std::vector<int> gt_index, pred_index;  // the boxes' indices in the scene's sample lists (match logs)
   std::vector<double> scores;
   std::vector<double> dist;  // [n_gt × n_pred], row-major
 };
 struct ClassScene {
   std::vector<ClassFrame> frames;  // every sample, empty ones included
   int num_hyps = 0;
+  std::vector<std::string> hyp_names;  // [hypothesis id] → tracking_id (match logs)
 };
 struct ClassData {
   std::vector<ClassScene> scenes;
@@ -78,14 +80,16 @@ ClassData index_class(const std::vector<NuTrackingScene>& scenes, const std::str
     for (size_t t = 0; t < scene.timestamps.size(); ++t) {
       gt.clear();
       pr.clear();
-      for (const auto& b : scene.gt[t])
-        if (b.name == cls) gt.push_back(&b);
-      for (const auto& b : scene.pred[t])
-        if (b.name == cls) pr.push_back(&b);
       ClassFrame f;
+      for (size_t k = 0; k < scene.gt[t].size(); ++k)
+        if (scene.gt[t][k].name == cls) gt.push_back(&scene.gt[t][k]), f.gt_index.push_back(static_cast<int>(k));
+      for (size_t k = 0; k < scene.pred[t].size(); ++k)
+        if (scene.pred[t][k].name == cls) pr.push_back(&scene.pred[t][k]), f.pred_index.push_back(static_cast<int>(k));
       for (const auto* b : gt) f.oids.push_back(object_of.try_emplace(b->tracking_id, d.num_objects + static_cast<int>(object_of.size())).first->second);
       for (const auto* b : pr) {
-        f.hids.push_back(hyp_of.try_emplace(b->tracking_id, static_cast<int>(hyp_of.size())).first->second);
+        const auto [it, fresh] = hyp_of.try_emplace(b->tracking_id, static_cast<int>(hyp_of.size()));
+        if (fresh) cs.hyp_names.push_back(b->tracking_id);
+        f.hids.push_back(it->second);
         f.scores.push_back(b->score);
       }
       f.dist.resize(gt.size() * pr.size());
@@ -103,10 +107,34 @@ ClassData index_class(const std::vector<NuTrackingScene>& scenes, const std::str
   return d;
 }
 
+// FRAG: tracked → missed transitions between an object's first and last tracked frame; the
+// positions (indices into `ev`) of the misses that start one.
+std::vector<size_t> fragmentations(const std::vector<ObjectEvent>& ev) {
+  std::vector<size_t> out;
+  size_t first = 0, last = ev.size();
+  while (first < ev.size() && ev[first].type == EventType::Miss) ++first;
+  while (last > first && ev[last - 1].type == EventType::Miss) --last;
+  for (size_t k = first + 1; k < last; ++k)
+    if (ev[k].type == EventType::Miss && ev[k - 1].type != EventType::Miss) out.push_back(k);
+  return out;
+}
+
+// Where an object's event happened, for match logs: scene, sample, GT box, hypothesis (−1 miss).
+struct EventPlace {
+  int scene, sample, gt, hyp;
+};
+
 // One pass over all scenes; `threshold` NaN = no score filtering (and collect match scores).
-Pass accumulate(const ClassData& data, double threshold) {
+// With `log`, records every box's outcome and every IDS / FRAG of the pass (the counts are the same).
+Pass accumulate(const ClassData& data, double threshold, NuClassMatchLog* log = nullptr) {
   Pass p;
   p.objects.resize(data.num_objects);
+  std::vector<std::vector<EventPlace>> places(log ? data.num_objects : 0);  // parallel to p.objects
+  if (log) {
+    log->threshold = threshold;
+    log->frames.assign(data.scenes.size(), {});
+    log->events.assign(data.scenes.size(), {});
+  }
   const bool collect = std::isnan(threshold);
   std::vector<int> keep, oids, hids, col;
   std::vector<char> omask, hmask;
@@ -114,13 +142,22 @@ Pass accumulate(const ClassData& data, double threshold) {
   // Object → hypothesis of its last match (MOTAccumulator.m), −1 none. Objects are unique per
   // scene and hypothesis ids are only compared within a scene (one accumulator per scene).
   std::vector<int> paired(data.num_objects, -1);
-  for (const auto& scene : data.scenes) {
-    for (const ClassFrame& f : scene.frames) {
+  for (size_t si = 0; si < data.scenes.size(); ++si) {
+    const ClassScene& scene = data.scenes[si];
+    if (log) log->frames[si].resize(scene.frames.size());
+    for (size_t fi = 0; fi < scene.frames.size(); ++fi) {
+      const ClassFrame& f = scene.frames[fi];
       keep.clear();
       for (size_t j = 0; j < f.hids.size(); ++j)
         if (collect || f.scores[j] >= threshold) keep.push_back(static_cast<int>(j));
       const size_t no = f.oids.size(), nh = keep.size();
-      if (no == 0 && nh == 0) continue;
+      if (no == 0 && nh == 0) {
+        if (log) {  // a frame the pass skips: its predictions, if any, were all dropped
+          log->frames[si][fi].pred = f.pred_index;
+          log->frames[si][fi].pred_outcome.assign(f.pred_index.size(), NuPredOutcome::Dropped);
+        }
+        continue;
+      }
       const long frame = p.frames++;
       oids.assign(f.oids.begin(), f.oids.end());
       hids.resize(nh);
@@ -132,8 +169,16 @@ Pass accumulate(const ClassData& data, double threshold) {
       for (size_t i = 0; i < no; ++i)
         for (size_t j = 0; j < nh; ++j) dist[i * nh + j] = f.dist[i * full_nh + keep[j]];
       std::vector<int> matched_hyps;  // MATCH events' hypotheses, for the threshold scores
+      std::vector<int> hyp_of_gt(log ? no : 0, -1);  // kept-prediction index per GT (match logs)
       auto record = [&](size_t i, size_t j, EventType type) {
         p.objects[oids[i]].push_back({frame, type});
+        if (log) {
+          places[oids[i]].push_back({static_cast<int>(si), static_cast<int>(fi), f.gt_index[i], hids[j]});
+          hyp_of_gt[i] = static_cast<int>(j);
+          if (type == EventType::Switch)
+            log->events[si].push_back({NuTrackEventKind::IdSwitch, static_cast<int>(fi), f.gt_index[i],
+                                       scene.hyp_names[hids[j]], scene.hyp_names[paired[oids[i]]]});
+        }
         p.distances.push_back(dist[i * nh + j]);
         if (type == EventType::Match) {
           ++p.matches;
@@ -186,8 +231,25 @@ Pass accumulate(const ClassData& data, double threshold) {
       for (size_t i = 0; i < no; ++i)
         if (!omask[i]) {
           p.objects[oids[i]].push_back({frame, EventType::Miss});
+          if (log) places[oids[i]].push_back({static_cast<int>(si), static_cast<int>(fi), f.gt_index[i], -1});
           ++p.misses;
         }
+      if (log) {
+        NuFrameMatches& m = log->frames[si][fi];
+        m.gt = f.gt_index;
+        m.pred = f.pred_index;
+        m.gt_outcome.assign(no, NuGtOutcome::Missed);
+        m.gt_pred.assign(no, -1);
+        for (size_t i = 0; i < no; ++i) {
+          if (hyp_of_gt[i] < 0) continue;
+          const auto& ev = p.objects[oids[i]].back();
+          m.gt_outcome[i] = ev.type == EventType::Switch ? NuGtOutcome::Switched : NuGtOutcome::Matched;
+          m.gt_pred[i] = f.pred_index[keep[hyp_of_gt[i]]];
+        }
+        m.pred_outcome.assign(f.hids.size(), NuPredOutcome::Dropped);
+        for (size_t j = 0; j < nh; ++j)
+          m.pred_outcome[keep[j]] = hmask[j] ? NuPredOutcome::Matched : NuPredOutcome::FalsePositive;
+      }
       for (size_t j = 0; j < nh; ++j)
         if (!hmask[j]) ++p.false_positives;
       if (collect)
@@ -195,6 +257,16 @@ Pass accumulate(const ClassData& data, double threshold) {
           if (std::find(matched_hyps.begin(), matched_hyps.end(), hids[j]) != matched_hyps.end())
             p.match_scores.push_back(f.scores[keep[j]]);
     }
+  }
+  if (log) {
+    for (size_t o = 0; o < p.objects.size(); ++o)
+      for (size_t k : fragmentations(p.objects[o])) {
+        const EventPlace& at = places[o][k];
+        log->events[at.scene].push_back({NuTrackEventKind::Fragmentation, at.sample, at.gt, "",
+                                         data.scenes[at.scene].hyp_names[places[o][k - 1].hyp]});
+      }
+    for (auto& ev : log->events)
+      std::stable_sort(ev.begin(), ev.end(), [](const NuTrackEvent& a, const NuTrackEvent& b) { return a.sample < b.sample; });
   }
   return p;
 }
@@ -228,12 +300,9 @@ NuThresholdMetrics pass_metrics(const Pass& p) {
     ml += ratio < 0.2;
     if (tracked == 0) continue;
     ++matched_tracks;
-    // FRAG: tracked → missed transitions between the first and last tracked frame.
-    size_t first = 0, last = ev.size() - 1;
+    size_t first = 0;
     while (ev[first].type == EventType::Miss) ++first;
-    while (ev[last].type == EventType::Miss) --last;
-    for (size_t k = first + 1; k <= last; ++k)
-      frag += ev[k].type == EventType::Miss && ev[k - 1].type != EventType::Miss;
+    frag += static_cast<long>(fragmentations(ev).size());
     // TID: frames from the first appearance to the first detection, 0.5 s each.
     tid += static_cast<double>(ev[first].frame - ev.front().frame) * 0.5;
     // LGD: longest run of frames (of the class's frame sequence) without a detection.
@@ -347,13 +416,16 @@ void interpolate_tracks(std::vector<std::vector<NuTrackingBox>>& frames, const s
       box.name = b.name;
       for (int k = 0; k < 3; ++k) box.translation[k] = (1.0 - r) * a.translation[k] + r * b.translation[k];
       box.score = (1.0 - r) * a.score + r * b.score;
+      for (int k = 0; k < 3; ++k) box.size[k] = (1.0 - r) * a.size[k] + r * b.size[k];
+      box.yaw = a.yaw + r * std::remainder(b.yaw - a.yaw, 2 * M_PI);
+      box.interpolated = true;
       frames[t].push_back(std::move(box));
     }
   }
 }
 
 NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes, const std::string& cls,
-                                      const NuScenesTrackingConfig& cfg) {
+                                      const NuScenesTrackingConfig& cfg, NuClassMatchLog* best_log) {
   NuClassResult res;
   res.name = cls;
   const int n_thr = cfg.num_thresholds;
@@ -361,6 +433,11 @@ NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes
   for (auto& m : res.curve) set_nan(m);
   set_nan(res.best);
   res.amota = res.amotp = kNaN;
+  if (best_log) {
+    *best_log = NuClassMatchLog{};
+    best_log->cls = cls;
+    best_log->threshold = kNaN;  // stays so for a class without GT: the devkit evaluates nothing
+  }
 
   std::set<std::string> gt_tracks;
   for (const auto& s : scenes)
@@ -435,6 +512,13 @@ NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes
     if (res.best_index < 0 || res.curve[t].mota > res.curve[res.best_index].mota) res.best_index = t;
   }
   if (res.best_index >= 0) res.best = res.curve[res.best_index];
+  if (best_log) {
+    // The best pass again, logged. Without a reached recall level nothing is evaluated: every
+    // prediction is dropped (an infinite threshold) and every GT box missed, as the worst values say.
+    const double thr = any ? res.curve[res.best_index].confidence : std::numeric_limits<double>::infinity();
+    accumulate(data, thr, best_log);
+    if (!any) best_log->threshold = kNaN;
+  }
   double motar_sum = 0, motp_sum = 0;
   for (const auto& m : res.curve) {
     motar_sum += std::isnan(m.motar) ? cfg.worst_amota : m.motar;

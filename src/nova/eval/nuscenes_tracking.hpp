@@ -24,6 +24,7 @@
 
 #include "nova/data/nuscenes_db.hpp"
 #include "nova/eval/hota.hpp"
+#include "nova/eval/nuscenes_match_log.hpp"
 
 namespace nova {
 
@@ -32,6 +33,10 @@ struct NuTrackingBox {
   std::string name;         // tracking class
   NuVec3 translation{};     // global [m]
   double score = -1;        // predictions: (track-mean) score; GT: −1
+  // For viewers only (nova viz); no metric reads them.
+  NuVec3 size{};            // w, l, h [m]
+  double yaw = 0;           // [rad] heading about +z in the global frame
+  bool interpolated = false;  // filled in by interpolate_tracks
 };
 
 // One scene: samples in time order, GT and predicted boxes per sample.
@@ -40,6 +45,9 @@ struct NuTrackingScene {
   std::vector<std::int64_t> timestamps;          // [µs] per sample
   std::vector<std::vector<NuTrackingBox>> gt;    // [sample][box]
   std::vector<std::vector<NuTrackingBox>> pred;  // [sample][box]
+  // LIDAR_TOP ego pose per sample, for viewers (empty when the scene was not read from a database).
+  std::vector<NuVec3> ego_translation;  // [sample] global [m]
+  std::vector<double> ego_yaw;          // [sample] [rad] about +z
 };
 
 struct NuScenesTrackingConfig {
@@ -71,9 +79,12 @@ struct NuClassResult {
   HotaResult hota;                        // similarity max(0, 1 − d / 2 m), all predictions
 };
 
-// Metrics of one class over all scenes (boxes of other classes are ignored).
+// Metrics of one class over all scenes (boxes of other classes are ignored). With `best_log`,
+// also records what the best-MOTA pass decided box by box (nuscenes_match_log.hpp); the numbers
+// are the same with or without it.
 NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes, const std::string& class_name,
-                                      const NuScenesTrackingConfig& config = tracking_nips_2019_config());
+                                      const NuScenesTrackingConfig& config = tracking_nips_2019_config(),
+                                      NuClassMatchLog* best_log = nullptr);
 
 // Replaces every prediction's score by the mean score of its tracking_id within the scene
 // (numpy's pairwise summation, as np.mean sums).
@@ -81,7 +92,8 @@ void average_track_scores(NuTrackingScene& scene);
 
 // Fills each track's holes between its first and last sample, as the devkit's
 // interpolate_tracks does (weights reversed: r = (t1 − t)/(t1 − t0) is the weight of the box at
-// t1); interpolated boxes are appended to their sample's list.
+// t1); interpolated boxes are appended to their sample's list (size and yaw, which no metric
+// reads, are interpolated too: size with the same weights, yaw along the shorter arc).
 void interpolate_tracks(std::vector<std::vector<NuTrackingBox>>& frames, const std::vector<std::int64_t>& timestamps);
 
 // BEV distances as sklearn's euclidean_distances computes them: sqrt(max(‖a‖² − 2a·b + ‖b‖², 0)).
