@@ -9,9 +9,11 @@
 
 #include "cli.hpp"
 #include "eval_options.hpp"
+#include "nuscenes_eval_inputs.hpp"
 #include "v2x_eval_inputs.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/output_folder.hpp"
+#include "nova/viz/nuscenes_scene.hpp"
 #include "nova/viz/scene_events.hpp"
 #include "nova/viz/scene_viewer.hpp"
 
@@ -90,6 +92,23 @@ nova::Scene v2x_scene(const nova::cli::Args& args, const nova::SceneRequest& req
   return nova::collect_lidar_scene("v2x", where, gt, results, preset.split.classes(), opt, req);
 }
 
+// nuScenes as `nova eval --protocol nuscenes` reads it: the split's scenes, filtered, scores
+// averaged per track and interpolated by the evaluator's own loader.
+nova::Scene nuscenes_scene(const nova::cli::Args& args, const nova::SceneRequest& req) {
+  if (args.has("iou")) throw nova::Error("--iou: the nuscenes protocol matches by BEV centre distance (2 m), not IoU");
+  if (args.has("config")) throw nova::Error("--config: the nuscenes protocol evaluates its 7 tracking classes; no preset is read");
+  nova::NuScenesEvalOptions o = nova::cli::nuscenes_eval_options(args);
+  o.per_scene = false;
+  const nova::NuScenesTrackingConfig& cfg = nova::tracking_nips_2019_config();
+  const auto scenes = nova::load_nuscenes_tracking_scenes(o, cfg);
+  const std::string where = (fs::path(o.dataroot) / o.version / "scene.json").string() + " (split " + o.eval_set + ")";
+  return nova::collect_nuscenes_scene(scenes, where, req, cfg);
+}
+
+// A count of the summary; "-" where the protocol leaves it undefined (nuScenes without a reached
+// recall level).
+std::string count_text(long n) { return n < 0 ? "-" : std::to_string(n); }
+
 int run_viz(int argc, char** argv) {
   nova::cli::Args args("viz",
                        "Write a self-contained HTML viewer of one tracked sequence in bird's-eye view (OUT/index.html:\n"
@@ -98,16 +117,21 @@ int run_viz(int argc, char** argv) {
                        "switches that the evaluator's own matching saw at each class's best-MOTA threshold), and\n"
                        "one SVG per frame (OUT/frames/<seq>_<frame>.svg). Open index.html#frame=N for frame N.\n"
                        "Keys: Left/Right frame (Shift: 10), PageUp/PageDown or p/n event, Home/End, space play.");
-  args.option("gt", "DIR", "ground truth: kitti DIR/seqmap.txt + DIR/label_02/; v2x the dataset root (data_info.json)",
-              std::nullopt, true)
-      .option("results", "DIR", "tracker output: kitti DIR/<seq>.txt (KITTI tracking format); v2x DIR/<seq>/<frame>.json",
-              std::nullopt, true)
+  args.option("gt", "DIR", "ground truth: kitti DIR/seqmap.txt + DIR/label_02/; v2x the dataset root (data_info.json); "
+              "nuscenes the data root holding the --version folder", std::nullopt, true)
+      .option("results", "PATH", "tracker output: kitti DIR/<seq>.txt (KITTI tracking format); v2x DIR/<seq>/<frame>.json; "
+              "nuscenes the tracking submission JSON", std::nullopt, true)
       .option("out", "DIR", "output folder (index.html, frames/)", std::nullopt, true)
-      .option("seq", "NAME", "sequence to show (default: the first tracked sequence of the seqmap)")
-      .option("frames", "FIRST:LAST", "frames to show and write SVGs for, inclusive (default: all)")
-      .option("protocol", "NAME", "evaluation protocol whose matching is shown: kitti or v2x", "kitti")
+      .option("seq", "NAME", "sequence (nuscenes: scene name) to show (default: the first tracked sequence of the seqmap, "
+              "the first scene of the split)")
+      .option("frames", "FIRST:LAST", "frames (nuscenes: sample indices in the scene) to show and write SVGs for, "
+              "inclusive (default: all)")
+      .option("protocol", "NAME", "evaluation protocol whose matching is shown: kitti, v2x or nuscenes", "kitti")
+      .option("version", "NAME", "nuscenes: database version folder, as nova eval", "v1.0-mini")
+      .option("eval-set", "SPLIT", "nuscenes: the split nova eval evaluates (mini_val, val, …, all = every scene)", "mini_val")
+      .option("scenes", "LIST", "nuscenes: the split's scene names, comma-separated or @FILE (splits not built in)")
       .option("config", "FILE", "dataset preset: classes, kitti's optional eval: section (default configs/<protocol>.yaml)")
-      .option("iou", "THR", "3D IoU a match needs (default: the preset's eval.iou_threshold, else 0.25)")
+      .option("iou", "THR", "3D IoU a match needs, kitti and v2x (default: the preset's eval.iou_threshold, else 0.25)")
       .option("score-sum", "MODE", "track-mean summation, as nova eval: sequential or compensated", "sequential")
       .option("tail", "N", "frames of trajectory tail behind each track", "10")
       .flag("overwrite", "delete what --out holds first (by default a non-empty --out is an error)");
@@ -115,8 +139,9 @@ int run_viz(int argc, char** argv) {
 
   // Everything is checked and rendered in memory before anything is written.
   const std::string protocol = args.get("protocol");
-  if (protocol != "kitti" && protocol != "v2x")
-    throw nova::Error("--protocol: '" + protocol.substr(0, 40) + "' is not supported by nova viz (supported: kitti, v2x)");
+  if (protocol != "kitti" && protocol != "v2x" && protocol != "nuscenes")
+    throw nova::Error("--protocol: '" + protocol.substr(0, 40) +
+                      "' is not supported by nova viz (supported: kitti, v2x, nuscenes)");
   const fs::path out_dir = args.get("out");
   std::error_code ec;
   if (fs::exists(out_dir, ec)) {
@@ -134,7 +159,9 @@ int run_viz(int argc, char** argv) {
     throw nova::Error("--tail: must be between 0 and 1000, got " + std::to_string(vopt.tail_frames));
 
   std::string note;
-  const nova::Scene scene = protocol == "kitti" ? kitti_scene(args, req, note) : v2x_scene(args, req, note);
+  const nova::Scene scene = protocol == "kitti" ? kitti_scene(args, req, note)
+                            : protocol == "v2x" ? v2x_scene(args, req, note)
+                                                : nuscenes_scene(args, req);
   const auto files = nova::scene_viewer_files(scene, vopt);
 
   if (args.get_flag("overwrite")) fs::remove_all(out_dir);
@@ -146,8 +173,9 @@ int run_viz(int argc, char** argv) {
               first, last, scene.events.size());
   for (const auto& c : scene.classes)
     std::printf("  %-10s best-MOTA threshold %-10.4g shown: IDS %ld FRAG %ld FP %ld FN %ld   all evaluated sequences: "
-                "IDS %ld FRAG %ld FP %ld FN %ld\n",
-                c.cls.c_str(), c.threshold, c.ids, c.frag, c.fp, c.fn, c.best.ids, c.best.frag, c.best.fp, c.best.fn);
+                "IDS %s FRAG %s FP %s FN %s\n",
+                c.cls.c_str(), c.threshold, c.ids, c.frag, c.fp, c.fn, count_text(c.best.ids).c_str(),
+                count_text(c.best.frag).c_str(), count_text(c.best.fp).c_str(), count_text(c.best.fn).c_str());
   std::printf("wrote %s and %zu frame SVGs in %s\n", (out_dir / "index.html").string().c_str(), files.size() - 1,
               (out_dir / "frames").string().c_str());
   return 0;

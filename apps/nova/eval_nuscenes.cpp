@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "nuscenes_eval_inputs.hpp"
 #include "report_targets.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -14,19 +15,6 @@
 #include "nova/viz/report_files.hpp"
 
 namespace {
-
-std::vector<std::string> parse_scene_list(const std::string& arg) {
-  // "@FILE" reads one scene name per line; otherwise a comma-separated list.
-  std::vector<std::string> out;
-  if (!arg.empty() && arg[0] == '@') {
-    for (const auto& line : nova::read_lines(arg.substr(1)))
-      for (auto f : nova::split_fields(line, " \t,", true)) out.emplace_back(f);
-  } else {
-    for (auto f : nova::split_fields(arg, ",", true)) out.emplace_back(f);
-  }
-  if (out.empty()) throw nova::Error("--scenes: no scene names given");
-  return out;
-}
 
 int run_eval_nuscenes(int argc, char** argv) {
   nova::cli::Args args("eval --protocol nuscenes",
@@ -59,12 +47,7 @@ int run_eval_nuscenes(int argc, char** argv) {
                                     {"car", "trailer", "pedestrian", "bicycle"}, {"truck", "bus", "motorcycle"});
     std::fprintf(stderr, "nova eval: configs/nuscenes.yaml not found; using the paper's Base/Novel split\n");
   }
-  nova::NuScenesEvalOptions o;
-  o.dataroot = args.get("gt");
-  o.version = args.get("version");
-  o.eval_set = args.get("eval-set");
-  if (args.has("scenes")) o.scenes = parse_scene_list(args.get("scenes"));
-  o.results_path = args.get("results");
+  nova::NuScenesEvalOptions o = nova::cli::nuscenes_eval_options(args);
   o.per_scene = !args.get_flag("no-per-scene");
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -121,8 +121,9 @@ ClassRun run_class(const std::string& cls, std::vector<ClearMotSequence> seqs, s
   return r;
 }
 
-// The requested frames, checked against the sequence's; frames made in `scene`.
-std::pair<int, int> select_frames(Scene& scene, const SceneRequest& req) {
+}  // namespace
+
+std::pair<int, int> select_scene_frames(Scene& scene, const SceneRequest& req) {
   const int first = req.first_frame < 0 ? 0 : req.first_frame;
   const int last = req.last_frame < 0 ? scene.sequence_frames - 1 : req.last_frame;
   if (first > last || last >= scene.sequence_frames)
@@ -132,6 +133,8 @@ std::pair<int, int> select_frames(Scene& scene, const SceneRequest& req) {
   for (int f = first; f <= last; ++f) scene.frames[f - first].frame = f;
   return {first, last};
 }
+
+namespace {
 
 // Verdicts, partners and events of one class run on the shown frames. gt_box(f, source) and
 // track_box(f, source) give the scene's box for an evaluator box of frame f.
@@ -196,13 +199,7 @@ void add_class_run(Scene& scene, const ClassRun& run, size_t si, int first, int 
   scene.classes.push_back(std::move(sum));
 }
 
-// A class switch: a track whose type differs from its previous appearance's. The protocols
-// evaluate each class on its own, so the track leaves one class's evaluation and enters another's.
-struct TrackAppearance {
-  int frame = 0, id = 0;
-  std::string type;
-  double u = 0, v = 0;
-};
+}  // namespace
 
 void add_class_switches(Scene& scene, std::vector<TrackAppearance> rows, int first, int last) {
   std::stable_sort(rows.begin(), rows.end(), [](const TrackAppearance& a, const TrackAppearance& b) { return a.frame < b.frame; });
@@ -218,12 +215,14 @@ void add_class_switches(Scene& scene, std::vector<TrackAppearance> rows, int fir
   }
 }
 
-void sort_events(Scene& scene) {
+void sort_scene_events(Scene& scene) {
   std::stable_sort(scene.events.begin(), scene.events.end(), [](const SceneEvent& a, const SceneEvent& b) {
     if (a.frame != b.frame) return a.frame < b.frame;
     return a.kind < b.kind;
   });
 }
+
+namespace {
 
 ClearMotOptions clear_mot_options(double iou_threshold, ScoreSummation summation) {
   ClearMotOptions copt;
@@ -276,7 +275,7 @@ Scene collect_kitti_scene(const KittiEvalData& data, const KittiEvalOptions& opt
     runs.push_back(run_class(cls, kitti_class_sequences(data, cls, opt), si, copt));
     scene.sequence_frames = std::max(scene.sequence_frames, static_cast<int>(runs.back().seq.frames.size()));
   }
-  const auto [first, last] = select_frames(scene, req);
+  const auto [first, last] = select_scene_frames(scene, req);
   auto shown = [&](int f) { return f >= first && f <= last; };
 
   // Every box of the sequence (DontCare regions are no boxes), remembering where each row went.
@@ -303,7 +302,7 @@ Scene collect_kitti_scene(const KittiEvalData& data, const KittiEvalOptions& opt
         [&](int f, long source) -> BevBox& { return scene.frames[f - first].gt[gt_slot[source]]; },
         [&](int f, long source) -> BevBox& { return scene.frames[f - first].tracks[track_slot[source]]; });
   add_class_switches(scene, std::move(appearances), first, last);
-  sort_events(scene);
+  sort_scene_events(scene);
   return scene;
 }
 
@@ -336,7 +335,7 @@ Scene collect_lidar_scene(const std::string& protocol, const std::string& where,
     runs.push_back(run_class(cls, lidar_class_sequences(gt, results, cls), si, copt));
     scene.sequence_frames = std::max(scene.sequence_frames, static_cast<int>(runs.back().seq.frames.size()));
   }
-  const auto [first, last] = select_frames(scene, req);
+  const auto [first, last] = select_scene_frames(scene, req);
 
   // Every object of a shown frame, in its frame's order: the evaluator's `source` is that index.
   std::vector<TrackAppearance> appearances;
@@ -357,7 +356,7 @@ Scene collect_lidar_scene(const std::string& protocol, const std::string& where,
         scene, run, si, first, last, [&](int f, long source) -> BevBox& { return scene.frames[f - first].gt[source]; },
         [&](int f, long source) -> BevBox& { return scene.frames[f - first].tracks[source]; });
   add_class_switches(scene, std::move(appearances), first, last);
-  sort_events(scene);
+  sort_scene_events(scene);
   return scene;
 }
 

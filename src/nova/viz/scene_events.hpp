@@ -6,7 +6,9 @@
 //
 // BEV coordinates: u to the right, v forward, the ego sensor at the origin of every frame (each
 // frame in its own ego frame; no ego-motion compensation). KITTI camera boxes: u = x, v = z;
-// LiDAR boxes (V2X): u = −y, v = x.
+// LiDAR boxes (V2X): u = −y, v = x. A world-frame scene (nuScenes: u = global x, v = global y)
+// instead gives each frame's ego pose, and viewers centre each frame on it.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,9 @@ struct BevBox {
 struct SceneFrame {
   int frame = 0;  // frame number in the dataset
   std::vector<BevBox> gt, tracks;
+  // The ego vehicle: the origin facing +v, unless the scene is in the world frame.
+  double ego_u = 0, ego_v = 0;      // [m]
+  double ego_heading = M_PI / 2;    // [rad] counter-clockwise from +u
 };
 
 enum class SceneEventKind : char { IdSwitch, Fragmentation, FalsePositive, Miss, ClassSwitch };
@@ -59,14 +64,15 @@ struct SceneEvent {
 // A class's best-MOTA pass over all evaluated sequences, as `nova eval` reports it.
 struct SceneClassSummary {
   std::string cls;
-  double threshold = 0;  // track-mean score threshold of the best-MOTA pass
-  ClearMotRun best;      // its numbers (all evaluated sequences)
+  double threshold = 0;  // track-mean score threshold of the best-MOTA pass (NaN: none)
+  ClearMotRun best;      // its numbers (all evaluated sequences; −1 = a count the protocol leaves undefined)
   // Events of that pass in the shown sequence and frames.
   long ids = 0, frag = 0, fp = 0, fn = 0;
 };
 
 struct Scene {
   std::string protocol;     // "kitti"
+  bool world_frame = false; // boxes in one world frame, the ego moving (SceneFrame::ego_*)
   std::string sequence;     // "0000"
   std::string frame_note;   // what u and v are in the data's own coordinates
   int sequence_frames = 0;  // frames the evaluator allocates for the sequence
@@ -96,5 +102,24 @@ Scene collect_kitti_scene(const KittiEvalData& data, const KittiEvalOptions& opt
 Scene collect_lidar_scene(const std::string& protocol, const std::string& where, const std::vector<Sequence>& gt,
                           const std::vector<SequenceResult>& results, const std::vector<std::string>& classes,
                           const LidarEvalOptions& options, const SceneRequest& request);
+
+// Building blocks of the collectors (scene_events.cpp, nuscenes_scene.cpp).
+
+// Checks the request's frames against scene.sequence_frames and makes scene.frames; returns the
+// first and last frame. Throws nova::Error naming the sequence's frames.
+std::pair<int, int> select_scene_frames(Scene& scene, const SceneRequest& request);
+
+// A track at one frame, for class switches: a track whose type differs from its previous
+// appearance's (the protocols evaluate each class on its own, so it leaves one class's evaluation
+// and enters another's). Adds one event per switch within [first, last].
+struct TrackAppearance {
+  int frame = 0, id = 0;
+  std::string type;
+  double u = 0, v = 0;
+};
+void add_class_switches(Scene& scene, std::vector<TrackAppearance> rows, int first, int last);
+
+// Orders the events by frame, then kind.
+void sort_scene_events(Scene& scene);
 
 }  // namespace nova

@@ -53,7 +53,8 @@ const char* verdict_key(BoxVerdict v) {
 }
 
 // What the viewer shows at once: every box's centre and the ego at the origin, with a margin
-// [m]; the SVGs use the same extent, so frames line up when flipped through.
+// [m]; the SVGs use the same extent, so frames line up when flipped through. In a world-frame
+// scene the extent is relative to each frame's ego (the view follows the ego).
 struct Extent {
   double u0 = -20, u1 = 20, v0 = -5, v1 = 50;
 };
@@ -65,8 +66,9 @@ Extent scene_extent(const Scene& scene) {
     e.v0 = std::min(e.v0, v), e.v1 = std::max(e.v1, v);
   };
   for (const auto& f : scene.frames) {
-    for (const auto& b : f.gt) grow(b.u, b.v);
-    for (const auto& b : f.tracks) grow(b.u, b.v);
+    const double du = scene.world_frame ? f.ego_u : 0, dv = scene.world_frame ? f.ego_v : 0;
+    for (const auto& b : f.gt) grow(b.u - du, b.v - dv);
+    for (const auto& b : f.tracks) grow(b.u - du, b.v - dv);
   }
   const double margin = 6;  // [m]
   e.u0 -= margin, e.u1 += margin, e.v0 -= margin, e.v1 += margin;
@@ -90,6 +92,9 @@ struct SvgMap {
   double x(double u) const { return ox + u * scale; }
   double y(double v) const { return oy - v * scale; }
 };
+
+// A count; null where the protocol leaves it undefined (negative).
+std::string count(long n) { return n < 0 ? "null" : std::to_string(n); }
 
 std::string pt(double x, double y) { return num(x, 1) + "," + num(y, 1); }
 
@@ -155,6 +160,7 @@ std::string scene_json(const Scene& scene, const ViewerOptions& opt) {
                   ",\"sequence_frames\":" + std::to_string(scene.sequence_frames) +
                   ",\"tail\":" + std::to_string(opt.tail_frames) + ",\"extent\":[" + num(e.u0, 2) + "," +
                   num(e.u1, 2) + "," + num(e.v0, 2) + "," + num(e.v1, 2) + "]";
+  if (scene.world_frame) j += ",\"world\":true";
   j += ",\"colours\":{\"gt\":" + json_string(gt_box_colour()) + ",\"palette\":[";
   for (size_t i = 0; i < track_palette().size(); ++i) j += (i ? "," : "") + json_string(track_palette()[i]);
   j += "],\"events\":{";
@@ -170,14 +176,16 @@ std::string scene_json(const Scene& scene, const ViewerOptions& opt) {
     j += std::string(i ? "," : "") + "{\"cls\":" + json_string(c.cls) + ",\"threshold\":" + num(c.threshold, 4) +
          ",\"shown\":{\"ids\":" + std::to_string(c.ids) + ",\"frag\":" + std::to_string(c.frag) +
          ",\"fp\":" + std::to_string(c.fp) + ",\"fn\":" + std::to_string(c.fn) + "},\"all\":{\"ids\":" +
-         std::to_string(c.best.ids) + ",\"frag\":" + std::to_string(c.best.frag) + ",\"fp\":" +
-         std::to_string(c.best.fp) + ",\"fn\":" + std::to_string(c.best.fn) + ",\"tp\":" + std::to_string(c.best.tp) +
+         count(c.best.ids) + ",\"frag\":" + count(c.best.frag) + ",\"fp\":" + count(c.best.fp) + ",\"fn\":" +
+         count(c.best.fn) + ",\"tp\":" + count(c.best.tp) +
          ",\"mota\":" + num(c.best.mota, 4) + "}}";
   }
   j += "],\"frames\":[";
   for (size_t i = 0; i < scene.frames.size(); ++i) {
     const auto& f = scene.frames[i];
-    j += std::string(i ? "," : "") + "{\"f\":" + std::to_string(f.frame) + ",\"gt\":[";
+    j += std::string(i ? "," : "") + "{\"f\":" + std::to_string(f.frame);
+    if (scene.world_frame) j += ",\"ego\":[" + num(f.ego_u, 2) + "," + num(f.ego_v, 2) + "," + num(f.ego_heading, 3) + "]";
+    j += ",\"gt\":[";
     for (size_t k = 0; k < f.gt.size(); ++k) j += (k ? "," : "") + box_json(f.gt[k], types, false);
     j += "],\"tr\":[";
     for (size_t k = 0; k < f.tracks.size(); ++k) j += (k ? "," : "") + box_json(f.tracks[k], types, true);
@@ -220,22 +228,25 @@ std::string render_frame_svg(const Scene& scene, size_t fi, const ViewerOptions&
   SvgMap m;
   m.scale = width / (e.u1 - e.u0);
   const int height = static_cast<int>(std::ceil((e.v1 - e.v0) * m.scale)) + 30;  // + caption
-  m.ox = -e.u0 * m.scale;
-  m.oy = e.v1 * m.scale;
+  // A world-frame scene: this frame's window around its ego.
+  const double cu = scene.world_frame ? fr.ego_u : 0, cv = scene.world_frame ? fr.ego_v : 0;  // [m]
+  m.ox = -(e.u0 + cu) * m.scale;
+  m.oy = (e.v1 + cv) * m.scale;
   std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
                   std::to_string(width) + "\" height=\"" + std::to_string(height) + "\" viewBox=\"0 0 " +
                   std::to_string(width) + " " + std::to_string(height) +
                   "\" font-family=\"Helvetica, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#f4f4f0\"/>\n";
   // 10 m grid.
   s += "<g stroke=\"#dcdcd6\" stroke-width=\"1\">";
-  for (double u = std::ceil(e.u0 / 10) * 10; u <= e.u1; u += 10)
-    s += "<line x1=\"" + num(m.x(u), 1) + "\" y1=\"0\" x2=\"" + num(m.x(u), 1) + "\" y2=\"" + num(m.y(e.v0), 1) + "\"/>";
-  for (double v = std::ceil(e.v0 / 10) * 10; v <= e.v1; v += 10)
+  for (double u = std::ceil((e.u0 + cu) / 10) * 10; u <= e.u1 + cu; u += 10)
+    s += "<line x1=\"" + num(m.x(u), 1) + "\" y1=\"0\" x2=\"" + num(m.x(u), 1) + "\" y2=\"" + num(m.y(e.v0 + cv), 1) + "\"/>";
+  for (double v = std::ceil((e.v0 + cv) / 10) * 10; v <= e.v1 + cv; v += 10)
     s += "<line x1=\"0\" y1=\"" + num(m.y(v), 1) + "\" x2=\"" + std::to_string(width) + "\" y2=\"" + num(m.y(v), 1) + "\"/>";
   s += "</g>\n";
-  // Ego vehicle at the origin, facing forward (+v).
+  // Ego vehicle: at the origin facing forward (+v), or at its pose in a world-frame scene.
   BevBox ego;
-  ego.length = 4.5, ego.width = 1.9, ego.heading = M_PI / 2;
+  ego.length = 4.5, ego.width = 1.9, ego.heading = fr.ego_heading;
+  ego.u = fr.ego_u, ego.v = fr.ego_v;
   s += "<path class=\"ego\" d=\"" + box_path(ego, m) + "\" fill=\"#4a6fa5\" stroke=\"#2b4a75\" stroke-width=\"1\"/>\n";
   // Tails: this track's centres over the previous frames of the scene.
   const size_t from = fi >= static_cast<size_t>(std::max(0, opt.tail_frames)) ? fi - opt.tail_frames : 0;

@@ -80,8 +80,11 @@ function faint(b) { return b[7] === "dropped" || b[7] === "not-evaluated"; }
 // View: metres to CSS pixels, v (forward) up.
 var cv = $("bev"), cx = cv.getContext("2d"), st = $("strip"), sx = st.getContext("2d");
 var view = {s: 1, ox: 0, oy: 0};
-function X(u) { return view.ox + u * view.s; }
-function Y(v) { return view.oy - v * view.s; }
+// E: the point the view is anchored to, the current frame's ego in a world-frame scene (the view
+// follows the ego), else the origin.
+var E = [0, 0, Math.PI / 2];
+function X(u) { return view.ox + (u - E[0]) * view.s; }
+function Y(v) { return view.oy - (v - E[1]) * view.s; }
 function fit() {
   var w = cv.clientWidth, h = cv.clientHeight, e = D.extent;
   var s = Math.min(w / (e[1] - e[0]), h / (e[3] - e[2]));
@@ -121,21 +124,22 @@ function font(px, bold) { cx.font = (bold ? "bold " : "") + px + "px Helvetica, 
 
 function draw() {
   var w = cv.clientWidth, h = cv.clientHeight, fr = D.frames[cur];
+  if (D.world) E = fr.ego;
   cx.setLineDash([]); cx.globalAlpha = 1;
   cx.fillStyle = "#f4f4f0"; cx.fillRect(0, 0, w, h);
   // 10 m grid.
   cx.strokeStyle = "#dcdcd6"; cx.lineWidth = 1; cx.fillStyle = "#8a8a84"; font(11);
   var u, v;
-  for (u = Math.floor(-view.ox / view.s / 10) * 10; X(u) <= w; u += 10) {
+  for (u = Math.floor((E[0] - view.ox / view.s) / 10) * 10; X(u) <= w; u += 10) {
     cx.beginPath(); cx.moveTo(X(u), 0); cx.lineTo(X(u), h); cx.stroke(); cx.fillText(u + " m", X(u) + 2, h - 4);
   }
-  for (v = Math.ceil(view.oy / view.s / 10) * 10; Y(v) <= h; v -= 10) {
+  for (v = Math.ceil((E[1] + view.oy / view.s) / 10) * 10; Y(v) <= h; v -= 10) {
     cx.beginPath(); cx.moveTo(0, Y(v)); cx.lineTo(w, Y(v)); cx.stroke(); cx.fillText(v + " m", 2, Y(v) - 2);
   }
-  // The ego vehicle at the origin, facing forward.
-  var ego = [0, 0, 0, 0, 4.5, 1.9, Math.PI / 2];
+  // The ego vehicle: at the origin facing forward, or at its pose in a world-frame scene.
+  var ego = [0, 0, E[0], E[1], 4.5, 1.9, E[2]];
   outline(ego); cx.fillStyle = "#4a6fa5"; cx.fill(); cx.strokeStyle = "#2b4a75"; cx.stroke();
-  cx.fillStyle = "#2b4a75"; cx.fillText("ego", X(1.5), Y(-2.5));
+  cx.fillStyle = "#2b4a75"; cx.fillText("ego", X(E[0] + 1.5), Y(E[1] - 2.5));
   // Tails: each track's centres over the previous frames.
   if (D.tail > 0) fr.tr.forEach(function (b) {
     var pts = [];
@@ -257,11 +261,12 @@ $("timeline").addEventListener("click", function (ev) {
 
 function buildSide() {
   $("title").textContent = D.protocol + " sequence " + D.sequence;
-  $("fnote").textContent = D.frame_note + "; each frame in its own ego frame (tails are not ego-motion compensated)";
+  $("fnote").textContent = D.frame_note + (D.world ? "; the view follows the ego of each frame (tails in the world frame)"
+    : "; each frame in its own ego frame (tails are not ego-motion compensated)");
   var t = "<tr><th>class</th><th>threshold</th><th>IDS</th><th>FRAG</th><th>FP</th><th>FN</th><th>MOTA</th></tr>";
   D.classes.forEach(function (c) {
-    t += "<tr><td>" + esc(c.cls) + "</td><td>" + +c.threshold.toPrecision(4) + "</td>";
-    ["ids", "frag", "fp", "fn"].forEach(function (k) { t += "<td>" + c.shown[k] + "/" + c.all[k] + "</td>"; });
+    t += "<tr><td>" + esc(c.cls) + "</td><td>" + (c.threshold === null ? "-" : +c.threshold.toPrecision(4)) + "</td>";
+    ["ids", "frag", "fp", "fn"].forEach(function (k) { t += "<td>" + c.shown[k] + "/" + (c.all[k] === null ? "-" : c.all[k]) + "</td>"; });
     t += "<td>" + (c.all.mota === null ? "-" : (100 * c.all.mota).toFixed(2)) + "</td></tr>";
   });
   $("summary").innerHTML = t;
