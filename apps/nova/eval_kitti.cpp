@@ -35,6 +35,7 @@ void add_report_options(nova::cli::Args& args) {
               "sequential")
       .option("json", "FILE", "write the full report (per class, aggregates, per sequence, curves) as JSON")
       .option("markdown", "FILE", "write the report as Markdown tables")
+      .option("html", "FILE", "write the report as one self-contained HTML page (tables and curves inline, no network)")
       .option("plots", "DIR", "write sMOTA / MOTA / MOTP vs recall curves per class as SVG files")
       .flag("no-per-sequence", "skip the per-sequence breakdown");
 }
@@ -45,6 +46,7 @@ void emit_report(const nova::EvalReport& rep, const nova::cli::Args& args) {
   nova::ReportFiles files;
   if (args.has("json")) files.json_path = args.get("json");
   if (args.has("markdown")) files.markdown_path = args.get("markdown");
+  if (args.has("html")) files.html_path = args.get("html");
   if (args.has("plots")) files.plots_dir = args.get("plots");
   for (const auto& p : nova::write_report_files(rep, files)) std::fprintf(stderr, "nova eval: wrote %s\n", p.c_str());
 }

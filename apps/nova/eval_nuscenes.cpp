@@ -30,6 +30,7 @@ int run_eval_nuscenes(int argc, char** argv) {
       .option("config", "FILE", "dataset preset with the Base/Novel split", "configs/nuscenes.yaml")
       .option("json", "FILE", "write the report as JSON")
       .option("markdown", "FILE", "write the report as Markdown tables")
+      .option("html", "FILE", "write the report as one self-contained HTML page (tables and curves inline, no network)")
       .option("plots", "DIR", "write MOTAR / MOTA / MOTP vs recall curves per class as SVG files")
       .flag("no-per-scene", "skip the per-scene breakdown");
   if (!args.parse(argc, argv)) return 0;
@@ -65,6 +66,7 @@ int run_eval_nuscenes(int argc, char** argv) {
   nova::ReportFiles files;
   if (args.has("json")) files.json_path = args.get("json");
   if (args.has("markdown")) files.markdown_path = args.get("markdown");
+  if (args.has("html")) files.html_path = args.get("html");
   if (args.has("plots")) files.plots_dir = args.get("plots");
   for (const auto& p : nova::write_report_files(report, files)) std::fprintf(stderr, "nova eval: wrote %s\n", p.c_str());
   return 0;

@@ -77,6 +77,8 @@ std::string markdown_table(const std::string& first_header, const std::vector<st
 
 }  // namespace
 
+std::string format_metric_value(const Metric& metric) { return format_value(metric); }
+
 const char* metric_kind_name(MetricKind kind) {
   switch (kind) {
     case MetricKind::Ratio: return "ratio";

@@ -73,4 +73,8 @@ std::string format_metric_table(const std::vector<MetricRow>& rows, const std::v
 
 const char* metric_kind_name(MetricKind kind);
 
+// A value as every table shows it: ratios ×100 with 2 decimals, counts whole, other values with
+// 4 decimals; "-" for NaN.
+std::string format_metric_value(const Metric& metric);
+
 }  // namespace nova

@@ -6,6 +6,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/viz/report_html.hpp"
 
 namespace nova {
 namespace fs = std::filesystem;
@@ -45,6 +46,7 @@ std::vector<std::string> write_report_files(const EvalReport& report, const Repo
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!files.json_path.empty()) outputs.emplace_back(files.json_path, report_to_json(report));
   if (!files.markdown_path.empty()) outputs.emplace_back(files.markdown_path, report_to_markdown(report));
+  if (!files.html_path.empty()) outputs.emplace_back(files.html_path, report_to_html(report));
   if (!files.plots_dir.empty()) {
     for (const auto& curve : report.curves)
       for (const auto& [name, chart] : curve_charts(curve))

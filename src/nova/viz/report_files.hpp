@@ -1,6 +1,6 @@
 #pragma once
-// Writes an EvalReport's files: JSON, Markdown and one SVG chart per (curve, series), e.g.
-// plots/Car_sMOTA_vs_recall.svg. Every file is rendered in memory first and written atomically,
+// Writes an EvalReport's files: JSON, Markdown, one self-contained HTML page (report_html.hpp)
+// and one SVG chart per (curve, series), e.g. plots/Car_sMOTA_vs_recall.svg. Every file is rendered in memory first and written atomically,
 // so a failure never leaves a half-written file; the plot folder is created when missing.
 #include <string>
 #include <vector>
@@ -13,6 +13,7 @@ namespace nova {
 struct ReportFiles {
   std::string json_path;      // empty = not written
   std::string markdown_path;  // empty = not written
+  std::string html_path;      // empty = not written
   std::string plots_dir;      // empty = no plots
 };
 
