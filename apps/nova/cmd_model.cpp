@@ -39,7 +39,7 @@ std::string find_real_qwen_tokenizer() {
 
 int run_init(int argc, char** argv) {
   cli::Args args("model init", "Write a randomly initialised NOVA model directory (HF layout).");
-  args.option("arch", "NAME", "qwen2.5-0.5b or tiny", std::nullopt, true)
+  args.option("arch", "NAME", "qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b (real shapes), tiny or llama-tiny", std::nullopt, true)
       .option("out", "DIR", "output directory (created; must not hold a model already)", std::nullopt, true)
       .option("seed", "N", "random seed", "0")
       .option("layers", "N", "override num_hidden_layers")
@@ -48,7 +48,7 @@ int run_init(int argc, char** argv) {
       .option("kv-heads", "K", "override num_key_value_heads")
       .option("intermediate", "I", "override intermediate_size")
       .option("vocab", "V", "override vocab_size (>= the tokenizer's)")
-      .option("dtype", "T", "stored weight dtype: f32 or bf16 (default f32 for tiny, bf16 for qwen2.5-0.5b)")
+      .option("dtype", "T", "stored weight dtype: f32 or bf16 (default f32 for the tiny shapes, bf16 for the real ones)")
       .option("tokenizer", "FILE", "tokenizer.json to use (default: the real Qwen2.5 one under third_party/npm for "
                                    "qwen2.5-0.5b when present, else a compact BPE trained on NOVA prompts)")
       .option("config", "YAML", "preset whose classes the compact tokenizer is trained on", "configs/kitti.yaml")
@@ -73,7 +73,7 @@ int run_init(int argc, char** argv) {
   init.seed = static_cast<uint64_t>(args.get_int("seed"));
   init.init_std = args.get_double("init-std");
   if (!(init.init_std > 0)) throw Error("--init-std: must be > 0, got " + args.get("init-std"));
-  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" ? "f32" : "bf16");
+  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" || arch == "llama-tiny" ? "f32" : "bf16");
   if (dt != "f32" && dt != "bf16") throw Error("--dtype: expected f32 or bf16, got '" + dt + "'");
 
   std::shared_ptr<Tokenizer> tok;

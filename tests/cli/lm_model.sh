@@ -38,4 +38,17 @@ echo "0003 empty 000000 000008" > "$tmp/data/seqmap.txt"
   --model "$tmp/tiny" > "$tmp/track.txt" 2>&1 || fail "track: $(tail -3 "$tmp/track.txt")"
 [ -s "$tmp/out/0003.txt" ] || ls "$tmp/out" | grep -q . || fail "no tracking output"
 grep -q "geometry: box" "$tmp/track.txt" || fail "effective lm config not printed"
+# The Llama family at the tiny shape: written, described, and tracking the same frames.
+"$nova" model init --arch llama-tiny --out "$tmp/llama" --seed 3 --config "$src/configs/kitti.yaml" > /dev/null || fail "llama init"
+grep -q '"model_type": "llama"' "$tmp/llama/config.json" || fail "llama config.json model_type"
+grep -q '"rope_type": "llama3"' "$tmp/llama/config.json" || fail "llama config.json rope_scaling"
+"$nova" model info --model "$tmp/llama" > "$tmp/info.txt" || fail "llama model info"
+"$nova" track --config "$src/configs/kitti.yaml" --data "$tmp/data" --out "$tmp/out_llama" --scorer lm \
+  --model "$tmp/llama" > "$tmp/track.txt" 2>&1 || fail "llama track: $(tail -3 "$tmp/track.txt")"
+ls "$tmp/out_llama" | grep -q . || fail "no llama tracking output"
+# An unsupported family is a one-line error naming the key.
+cp -r "$tmp/llama" "$tmp/phi"
+sed -i 's/"model_type": "llama"/"model_type": "phi3"/' "$tmp/phi/config.json"
+"$nova" model info --model "$tmp/phi" 2> "$tmp/err.txt"; rc=$?
+[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "model_type" "$tmp/err.txt" || fail "phi3: exit $rc, $(cat "$tmp/err.txt")"
 echo "ok"

@@ -61,6 +61,21 @@ def forward(cfg, W, ids):
     x = W["model.embed_tokens.weight"][ids]  # [T, d]
     # RoPE (rotate-half): angle[t, i] = t * theta^(-2i/hd)
     inv = theta ** (-np.arange(0, hd, 2) / hd)
+    rs = cfg.get("rope_scaling")
+    if rs:  # Llama-3 "llama3" frequency scaling, from its definition
+        assert rs.get("rope_type", rs.get("type")) == "llama3"
+        L, lo, hi, fac = rs["original_max_position_embeddings"], rs["low_freq_factor"], rs["high_freq_factor"], rs["factor"]
+        lam = 2 * np.pi / inv
+        out = np.empty_like(inv)
+        for i in range(len(inv)):
+            if lam[i] < L / hi:
+                out[i] = inv[i]  # high frequency: kept
+            elif lam[i] > L / lo:
+                out[i] = inv[i] / fac  # low frequency: slowed
+            else:
+                sm = (L / lam[i] - lo) / (hi - lo)
+                out[i] = (1 - sm) * inv[i] / fac + sm * inv[i]
+        inv = out
     ang = np.arange(T)[:, None] * inv[None, :]
     ang = np.concatenate([ang, ang], axis=-1)  # [T, hd]
     cos, sin = np.cos(ang), np.sin(ang)

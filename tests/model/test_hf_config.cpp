@@ -141,9 +141,9 @@ TEST(HfConfig, MissingOrWrongTypedFieldsAreOneLineErrors) {
       {[](nova::Json& j) { j["attention_bias"] = 1; }, "c.json: field 'attention_bias': expected a boolean, got integer"},
       {[](nova::Json& j) { j["torch_dtype"] = "int8"; }, "c.json: field 'torch_dtype': 'int8' is not one of float32, bfloat16, float16"},
       {[](nova::Json& j) { j["torch_dtype"] = 16; }, "c.json: field 'torch_dtype': expected a string, got integer"},
-      {[](nova::Json& j) { j["model_type"] = "llama"; }, "c.json: field 'model_type': 'llama' is not a Qwen2-family model (expected 'qwen2')"},
+      {[](nova::Json& j) { j["model_type"] = "mistral"; }, "c.json: field 'model_type': 'mistral' is not a supported decoder family (expected 'qwen2' or 'llama')"},
       {[](nova::Json& j) { j["hidden_act"] = "gelu"; }, "c.json: field 'hidden_act': 'gelu' is not supported (expected 'silu')"},
-      {[](nova::Json& j) { j["rope_scaling"] = {{"type", "yarn"}}; }, "c.json: field 'rope_scaling': RoPE scaling is not supported (expected null)"},
+      {[](nova::Json& j) { j["rope_scaling"] = {{"type", "yarn"}}; }, "c.json: field 'rope_scaling': type 'yarn' is not implemented (nova implements 'llama3')"},
       {[](nova::Json& j) { j["max_position_embeddings"] = nova::Json::array(); },
        "c.json: field 'max_position_embeddings': expected an integer, got array"},
   };
@@ -158,4 +158,31 @@ TEST(HfConfig, MissingOrWrongTypedFieldsAreOneLineErrors) {
   EXPECT_EQ(error_of([] { nova::read_qwen2_config("/nonexistent/config.json"); }), "/nonexistent/config.json: cannot open file");
   const std::string trunc = error_of([] { nova::parse_qwen2_config("{\"vocab_size\": 5", "c.json"); });
   EXPECT_EQ(trunc.rfind("c.json: invalid JSON: ", 0), 0u) << trunc;
+}
+
+TEST(HfConfig, LlamaFamilyDefaultsRopeScalingAndItsErrors) {
+  const std::string base = R"({"model_type": "llama", "vocab_size": 64, "hidden_size": 32, "intermediate_size": 48,
+    "num_hidden_layers": 2, "num_attention_heads": 4, "num_key_value_heads": 2)";
+  const nova::Qwen2Config c = nova::parse_qwen2_config(base + R"(, "rope_scaling": {"rope_type": "llama3", "factor": 32.0,
+    "low_freq_factor": 1.0, "high_freq_factor": 4.0, "original_max_position_embeddings": 8192}})", "cfg");
+  EXPECT_EQ(c.model_type, "llama");
+  EXPECT_FALSE(c.attention_bias);         // Llama: no q/k/v bias by default
+  EXPECT_FALSE(c.tie_word_embeddings);    // HF LlamaConfig default
+  EXPECT_DOUBLE_EQ(c.rope_theta, 10000.0);
+  ASSERT_TRUE(c.rope_scaling.has_value());
+  EXPECT_DOUBLE_EQ(c.rope_scaling->factor, 32.0);
+  EXPECT_EQ(c.rope_scaling->original_max_position_embeddings, 8192);
+  // Round trip keeps the family and the scaling.
+  const nova::Qwen2Config back = nova::parse_qwen2_config(nova::qwen2_config_json(c), "back");
+  EXPECT_EQ(back.model_type, "llama");
+  ASSERT_TRUE(back.rope_scaling.has_value());
+  EXPECT_DOUBLE_EQ(back.rope_scaling->high_freq_factor, 4.0);
+  EXPECT_EQ(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "rope_scaling": {"rope_type": "longrope"}})", "cfg"); }),
+            "cfg: field 'rope_scaling': type 'longrope' is not implemented (nova implements 'llama3')");
+  EXPECT_EQ(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "mlp_bias": true})", "cfg"); }),
+            "cfg: field 'mlp_bias': true is not supported (the MLP has no bias)");
+  EXPECT_NE(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "rope_scaling": {"rope_type": "llama3", "factor": 8}})", "cfg"); })
+                .find("rope_scaling.low_freq_factor"), std::string::npos);
+  EXPECT_EQ(nova::testing::error_of([] { nova::parse_qwen2_config(R"({"model_type": "phi3"})", "cfg"); }),
+            "cfg: field 'model_type': 'phi3' is not a supported decoder family (expected 'qwen2' or 'llama')");
 }

@@ -13,6 +13,7 @@
 #include <torch/torch.h>
 
 #include "nova/core/error.hpp"
+#include "nova/core/parse.hpp"
 #include "nova/model/checkpoint.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/safetensors.hpp"
@@ -86,6 +87,31 @@ torch::Tensor logits_of(Qwen2ForCausalLM& m, const std::vector<int64_t>& s) {
 }
 
 }  // namespace
+
+// Llama family: no q/k/v bias, Llama-3 RoPE scaling. At head_dim 8 and θ 1e4 the wavelengths are
+// 6.3, 63, 628 and 6283 tokens: with L = 64, low 1, high 4 one frequency is kept (< 16), one
+// blended (16..64) and two slowed (> 64), so every branch of the scaling is compared.
+TEST(Qwen2, LlamaFamilyMatchesNumpyReferenceWithLlama3RopeScaling) {
+  if (!have_numpy()) GTEST_SKIP() << "python3-numpy not installed";
+  Qwen2Config c = tiny_config(false);
+  c.model_type = "llama";
+  c.attention_bias = false;
+  c.rope_scaling = RopeScaling{"llama3", 8.0, 1.0, 4.0, 64};
+  auto m = random_model(c, 5);
+  for (const auto& p : m->named_parameters(true)) EXPECT_EQ(p.key().find("bias"), std::string::npos) << p.key();
+  auto dir = temp_dir("np_llama");
+  save_qwen2(m, dir.string(), DType::F32);
+  EXPECT_NE(read_text_file((dir / "config.json").string()).find("\"LlamaForCausalLM\""), std::string::npos);
+  auto loaded = load_qwen2(dir.string());
+  ASSERT_TRUE(loaded->config.rope_scaling.has_value());
+  EXPECT_EQ(numpy_check(loaded, dir, {{1, 5, 9, 60, 2, 2, 7, 11, 3, 40, 41, 42}, {0, 33, 12}}), 0);
+  // The scaling is not a no-op: the same weights without it give other logits.
+  Qwen2Config plain = c;
+  plain.rope_scaling.reset();
+  auto unscaled = random_model(plain, 5);
+  const std::vector<int64_t> ids = {1, 5, 9, 60, 2, 2, 7, 11, 3, 40, 41, 42};
+  EXPECT_GT((logits_of(loaded, ids) - logits_of(unscaled, ids)).abs().max().item<double>(), 1e-3);
+}
 
 TEST(Qwen2, MatchesNumpyReferenceTiedF32) {
   if (!have_numpy()) GTEST_SKIP() << "python3-numpy not installed";

@@ -89,21 +89,47 @@ double qwen2_parameter_count(const Qwen2Config& c) {
   return V * d * (c.tie_word_embeddings ? 1 : 2) + c.num_hidden_layers * layer + d;
 }
 
+// rope_scaling: {"rope_type" (or the older "type"): "llama3", factor, low_freq_factor,
+// high_freq_factor, original_max_position_embeddings}; other types are refused by name.
+static RopeScaling parse_rope_scaling(const Json& r, const std::string& where) {
+  if (!r.is_object()) throw Error(where + ": field 'rope_scaling': expected an object or null, got " + json_type_name(r));
+  std::string type;
+  if (auto t = r.find("rope_type"); t != r.end()) type = json_string(*t, where, "rope_scaling.rope_type");
+  else if (auto t2 = r.find("type"); t2 != r.end()) type = json_string(*t2, where, "rope_scaling.type");
+  if (type != "llama3")
+    throw Error(where + ": field 'rope_scaling': type '" + type + "' is not implemented (nova implements 'llama3')");
+  RopeScaling s;
+  s.factor = optional_positive_number(r, "factor", 0, where);
+  s.low_freq_factor = optional_positive_number(r, "low_freq_factor", 0, where);
+  s.high_freq_factor = optional_positive_number(r, "high_freq_factor", 0, where);
+  s.original_max_position_embeddings = optional_int_field(r, "original_max_position_embeddings", 0, 1, kMaxPositions, where);
+  for (const char* k : {"factor", "low_freq_factor", "high_freq_factor", "original_max_position_embeddings"})
+    if (!r.contains(k)) throw Error(where + ": field 'rope_scaling." + k + "': missing (llama3 needs it)");
+  if (!(s.high_freq_factor > s.low_freq_factor))
+    throw Error(where + ": field 'rope_scaling.high_freq_factor': must exceed low_freq_factor");
+  return s;
+}
+
 Qwen2Config parse_qwen2_config(const std::string& json_text, const std::string& where) {
   const Json j = parse_json_text(json_text, where);
   if (!j.is_object()) throw Error(where + ": expected a JSON object, got " + json_type_name(j));
+  std::string model_type = "qwen2";
   if (auto it = j.find("model_type"); it != j.end()) {
-    const std::string mt = json_string(*it, where, "model_type");
-    if (mt != "qwen2") throw Error(where + ": field 'model_type': '" + mt + "' is not a Qwen2-family model (expected 'qwen2')");
+    model_type = json_string(*it, where, "model_type");
+    if (model_type != "qwen2" && model_type != "llama")
+      throw Error(where + ": field 'model_type': '" + model_type +
+                  "' is not a supported decoder family (expected 'qwen2' or 'llama')");
   }
+  const bool llama = model_type == "llama";
+  if (llama && optional_bool_field(j, "mlp_bias", false, where))
+    throw Error(where + ": field 'mlp_bias': true is not supported (the MLP has no bias)");
   if (auto it = j.find("hidden_act"); it != j.end()) {
     const std::string act = json_string(*it, where, "hidden_act");
     if (act != "silu") throw Error(where + ": field 'hidden_act': '" + act + "' is not supported (expected 'silu')");
   }
-  if (auto it = j.find("rope_scaling"); it != j.end() && !it->is_null())
-    throw Error(where + ": field 'rope_scaling': RoPE scaling is not supported (expected null)");
-
   Qwen2Config c;
+  c.model_type = model_type;
+  if (auto it = j.find("rope_scaling"); it != j.end() && !it->is_null()) c.rope_scaling = parse_rope_scaling(*it, where);
   c.vocab_size = read_int_field(j, "vocab_size", 1, kMaxVocab, where);
   c.hidden_size = read_int_field(j, "hidden_size", 1, kMaxWidth, where);
   c.intermediate_size = read_int_field(j, "intermediate_size", 1, kMaxWidth, where);
@@ -118,12 +144,12 @@ Qwen2Config parse_qwen2_config(const std::string& json_text, const std::string& 
                   " does not divide hidden_size " + std::to_string(c.hidden_size) + " (and no head_dim is given)");
     c.head_dim = c.hidden_size / c.num_attention_heads;
   }
-  c.rope_theta = optional_positive_number(j, "rope_theta", 10000.0, where);
+  c.rope_theta = optional_positive_number(j, "rope_theta", 10000.0, where);  // HF's default for both families
   c.rms_norm_eps = optional_positive_number(j, "rms_norm_eps", 1e-6, where);
   c.tie_word_embeddings = optional_bool_field(j, "tie_word_embeddings", false, where);
   c.max_position_embeddings = optional_int_field(j, "max_position_embeddings", 32768, 1, kMaxPositions, where);
   if (auto it = j.find("torch_dtype"); it != j.end() && !it->is_null()) c.torch_dtype = json_string(*it, where, "torch_dtype");
-  c.attention_bias = optional_bool_field(j, "attention_bias", true, where);
+  c.attention_bias = optional_bool_field(j, "attention_bias", !llama, where);
   validate_qwen2_config(c, where);
   return c;
 }
@@ -134,8 +160,9 @@ Qwen2Config read_qwen2_config(const std::string& config_json_path) {
 
 std::string qwen2_config_json(const Qwen2Config& c) {
   nlohmann::ordered_json j;
-  j["architectures"] = {"Qwen2ForCausalLM"};
-  j["model_type"] = "qwen2";
+  const bool llama = c.model_type == "llama";
+  j["architectures"] = {llama ? "LlamaForCausalLM" : "Qwen2ForCausalLM"};
+  j["model_type"] = c.model_type;
   j["hidden_act"] = "silu";
   j["vocab_size"] = c.vocab_size;
   j["hidden_size"] = c.hidden_size;
@@ -150,8 +177,17 @@ std::string qwen2_config_json(const Qwen2Config& c) {
   j["max_position_embeddings"] = c.max_position_embeddings;
   j["torch_dtype"] = c.torch_dtype;
   j["attention_bias"] = c.attention_bias;
-  j["rope_scaling"] = nullptr;
-  j["use_sliding_window"] = false;
+  if (c.rope_scaling) {
+    j["rope_scaling"] = {{"rope_type", c.rope_scaling->type},
+                         {"factor", c.rope_scaling->factor},
+                         {"low_freq_factor", c.rope_scaling->low_freq_factor},
+                         {"high_freq_factor", c.rope_scaling->high_freq_factor},
+                         {"original_max_position_embeddings", c.rope_scaling->original_max_position_embeddings}};
+  } else {
+    j["rope_scaling"] = nullptr;
+  }
+  if (llama) j["mlp_bias"] = false;
+  else j["use_sliding_window"] = false;
   return j.dump(2) + "\n";
 }
 

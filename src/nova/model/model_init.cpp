@@ -34,8 +34,35 @@ Qwen2Config arch_config(const std::string& arch) {
     c.num_key_value_heads = 2;
     c.head_dim = 32;
     c.max_position_embeddings = 2048;
+  } else if (arch == "qwen2.5-1.5b") {
+    c.vocab_size = 151936;
+    c.hidden_size = 1536;
+    c.intermediate_size = 8960;
+    c.num_hidden_layers = 28;
+    c.num_attention_heads = 12;
+    c.num_key_value_heads = 2;
+    c.head_dim = 128;
+    c.max_position_embeddings = 32768;
+  } else if (arch == "llama3.2-3b" || arch == "llama-tiny") {
+    // Llama-3.2-3B's published config.json; llama-tiny: the same family at the tiny shape.
+    const bool tiny = arch == "llama-tiny";
+    c.model_type = "llama";
+    c.vocab_size = tiny ? 512 : 128256;
+    c.hidden_size = tiny ? 128 : 3072;
+    c.intermediate_size = tiny ? 384 : 8192;
+    c.num_hidden_layers = tiny ? 4 : 28;
+    c.num_attention_heads = tiny ? 4 : 24;
+    c.num_key_value_heads = tiny ? 2 : 8;
+    c.head_dim = tiny ? 32 : 128;
+    c.max_position_embeddings = tiny ? 2048 : 131072;
+    c.rope_theta = 500000.0;
+    c.rms_norm_eps = 1e-5;
+    c.tie_word_embeddings = true;
+    c.attention_bias = false;
+    c.rope_scaling = RopeScaling{"llama3", 32.0, 1.0, 4.0, 8192};
+    return c;
   } else {
-    throw Error("unknown --arch '" + arch + "' (expected qwen2.5-0.5b or tiny)");
+    throw Error("unknown --arch '" + arch + "' (expected qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b, tiny or llama-tiny)");
   }
   c.rope_theta = 1e6;
   c.rms_norm_eps = 1e-6;
