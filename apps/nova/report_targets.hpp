@@ -1,8 +1,8 @@
 #pragma once
-// `nova eval`'s output paths (--json, --markdown, --html, --plots), checked before any work: a path that
-// is a symlink, device or folder is refused up front (one line, nothing evaluated or written)
-// rather than replaced after the evaluation (`--json /dev/full` once replaced the device node);
-// a file whose folder is missing is refused up front too, so no report file is written alone.
+// `nova eval`'s output paths (--json, --markdown, --html, --plots), checked before any work: a
+// path that is a symlink, device or folder is refused up front (one line, nothing evaluated or
+// written) rather than replaced after the evaluation (`--json /dev/full` once replaced the device
+// node). A missing folder is found by write_report_files, before it writes any file.
 #include <filesystem>
 
 #include "cli.hpp"
@@ -12,15 +12,8 @@
 namespace nova::cli {
 
 inline void check_report_targets(const Args& args) {
-  for (const char* key : {"json", "markdown", "html"}) {
-    if (!args.has(key)) continue;
-    require_replaceable_output(args.get(key));
-    // A missing folder would fail only after the other report files were written.
-    const std::filesystem::path parent = std::filesystem::path(args.get(key)).parent_path();
-    std::error_code ec;
-    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-      throw Error(args.get(key) + ": --" + key + ": folder " + parent.string() + " does not exist");
-  }
+  for (const char* key : {"json", "markdown", "html"})
+    if (args.has(key)) require_replaceable_output(args.get(key));
   if (args.has("plots")) {
     std::error_code ec;
     const auto st = std::filesystem::symlink_status(args.get("plots"), ec);

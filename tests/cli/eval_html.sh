@@ -88,8 +88,14 @@ PY
 mkdir -p "$T/adir"
 evalk() { local name=$1; shift; "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$T/kitti" --results "$T/kres" --json "$T/out_$name" "$@"; }
 check html_folder "$T/adir" evalk html_folder --html "$T/adir"
-check html_missing_dir "$T/nodir/r.html: --html: folder $T/nodir does not exist" evalk html_missing_dir --html "$T/nodir/r.html"
-[ -e "$T/nodir" ] && { echo "FAIL: a folder was created for --html"; fail=1; }
+# A missing folder for the page: exit 2 after the evaluation, and no report file at all (not the JSON alone).
+err=$(evalk html_missing_dir --html "$T/nodir/r.html" 2>&1 >/dev/null); rc=$?
+if [ $rc -ne 2 ] || ! printf '%s' "$err" | grep -qF "$T/nodir/r.html: folder $T/nodir does not exist (no report file written)" \
+   || [ -e "$T/out_html_missing_dir" ] || [ -e "$T/nodir" ]; then
+  echo "FAIL html_missing_dir: exit $rc, '$err'"; fail=1
+else
+  echo "ok   html_missing_dir: $(printf '%s' "$err" | tail -1)"
+fi
 "$NOVA" eval --protocol kitti --help | grep -q -- '--html' || { echo "FAIL kitti --help lacks --html"; fail=1; }
 "$NOVA" eval --protocol nuscenes --help | grep -q -- '--html' || { echo "FAIL nuscenes --help lacks --html"; fail=1; }
 [ $fail -eq 0 ] && echo PASS

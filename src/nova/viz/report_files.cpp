@@ -47,6 +47,12 @@ std::vector<std::string> write_report_files(const EvalReport& report, const Repo
   if (!files.json_path.empty()) outputs.emplace_back(files.json_path, report_to_json(report));
   if (!files.markdown_path.empty()) outputs.emplace_back(files.markdown_path, report_to_markdown(report));
   if (!files.html_path.empty()) outputs.emplace_back(files.html_path, report_to_html(report));
+  for (const auto& [path, content] : outputs) {
+    const fs::path parent = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw Error(path + ": folder " + parent.string() + " does not exist (no report file written)");
+  }
   if (!files.plots_dir.empty()) {
     for (const auto& curve : report.curves)
       for (const auto& [name, chart] : curve_charts(curve))
