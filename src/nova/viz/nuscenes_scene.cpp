@@ -28,7 +28,9 @@ class IdNumbers {
 
  private:
   static bool is_small_number(const std::string& s) {
-    return !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos;
+    // Canonical only ("7", not "007"), so that two ids never share a number.
+    return !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos &&
+           (s.size() == 1 || s[0] != '0');
   }
   bool numeric_ = false;
   std::unordered_map<std::string, int> ids_;
