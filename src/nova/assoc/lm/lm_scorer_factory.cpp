@@ -1,0 +1,102 @@
+#include "nova/assoc/lm/lm_scorer_factory.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nova/assoc/lm/lm_config.hpp"
+#include "nova/assoc/lm/lm_scorer.hpp"
+#include "nova/assoc/prior_fused_scorer.hpp"
+#include "nova/core/error.hpp"
+#include "nova/core/parse.hpp"
+#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/prompt.hpp"
+
+namespace nova {
+namespace {
+
+std::string list(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return "[" + s + "]";
+}
+
+// A model sees Base labels by name and Novel ones as Unknown: used with another split its prompts
+// are not the ones it was trained on. Its training.json records the split (models trained before
+// that record have none, and are not checked).
+void check_model_class_split(const std::string& model_dir, const nova::DatasetPreset& preset) {
+  const std::filesystem::path p = std::filesystem::path(model_dir) / "training.json";
+  if (!std::filesystem::exists(p)) return;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(nova::read_text_file(p.string()));
+  } catch (const nlohmann::json::exception& e) {
+    throw nova::Error(p.string() + ": not valid JSON (" + std::string(e.what()).substr(0, 120) + ")");
+  }
+  if (!j.is_object() || !j.contains("class_split")) return;
+  std::vector<std::string> base, novel;
+  try {
+    base = j["class_split"].at("base").get<std::vector<std::string>>();
+    novel = j["class_split"].at("novel").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception&) {
+    throw nova::Error(p.string() + ": class_split: expected {base: [...], novel: [...]}");
+  }
+  auto same = [](std::vector<std::string> a, std::vector<std::string> b) {
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    return a == b;
+  };
+  if (!same(base, preset.split.base()) || !same(novel, preset.split.novel()))
+    throw nova::Error("model " + model_dir + " was trained with Base " + list(base) + " / Novel " + list(novel) +
+                      ", but " + preset.path + " has Base " + list(preset.split.base()) + " / Novel " +
+                      list(preset.split.novel()) + " (use a model trained with this split)");
+}
+
+// The preset's train.geometry_frame, when it states one, must be the model's (saved with the model).
+void check_model_geometry_frame(const nova::model::NovaLm& m, const std::string& model_dir, const nova::DatasetPreset& preset) {
+  const YAML::Node train = preset.section("train");
+  if (!train || !train.IsMap() || !train["geometry_frame"] || !train["geometry_frame"].IsScalar()) return;
+  const auto want = nova::model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset.path + ": train.geometry_frame");
+  if (want != m.head->geometry_frame)
+    throw nova::Error("model " + model_dir + " uses the " + nova::model::to_string(m.head->geometry_frame) +
+                      " geometry frame, but " + preset.path + " says train.geometry_frame: " +
+                      nova::model::to_string(want));
+}
+
+}  // namespace
+
+nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
+  std::map<std::string, std::string> overrides;
+  for (const auto& [k, v] : ctx.options)
+    if (!v.empty()) overrides[k] = v;
+  nova::LmConfig cfg = nova::parse_lm_config(ctx.preset, overrides);
+  nova::ScorerSetup s, kinematic;
+  if (cfg.kinematic_prior) {
+    // The LM refines the kinematic scorer, which keeps its own lifecycle; lm.tracker goes on top.
+    kinematic = nova::make_kinematic_scorer(ctx);
+    s.tracker = kinematic.tracker;
+    nova::apply_scorer_tracker_section(ctx.preset, "lm", s.tracker);
+  } else {
+    s.tracker = nova::tracker_config_from_preset(ctx.preset, "lm");
+  }
+  cfg.scorer.prompt.history_length = s.tracker.history_length;
+  check_model_class_split(cfg.model_dir, ctx.preset);
+  auto model = nova::model::NovaLm::load(cfg.model_dir, cfg.adapter_dir);
+  check_model_geometry_frame(*model, cfg.model_dir, ctx.preset);
+  auto lm = std::make_unique<nova::LmScorer>(model, ctx.preset.split, cfg.scorer);
+  s.description = nova::format_lm_config(cfg);
+  if (cfg.kinematic_prior) {
+    s.scorer = std::make_unique<nova::PriorFusedScorer>(std::move(kinematic.scorer), std::move(lm),
+                                                        *cfg.kinematic_prior);
+    s.description += kinematic.description;
+  } else {
+    s.scorer = std::move(lm);
+  }
+  return s;
+}
+
+}  // namespace nova
