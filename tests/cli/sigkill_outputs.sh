@@ -69,14 +69,24 @@ else
   sed -e 's/max_samples_per_epoch: 7200/max_samples_per_epoch: 1600/' configs/kitti.yaml > "$T/short.yaml"
   args=(train --config "$T/short.yaml" --data "$DATA" --out "$T/model" --sequences 0000,0005 --val-sequences none
         --threads 2 --no-progress --checkpoint-every 5 --epochs 2)
-  kill_after 5 "$NOVA" "${args[@]}"
+  # Killed once its first checkpoint is on disk (at most 120 s in), between two later ones.
+  "$NOVA" "${args[@]}" > /dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1200); do
+    [ -n "$(ls -A "$T/model/checkpoint" 2> /dev/null)" ] && break
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  sleep 0.7
+  kill -9 "$pid" 2> /dev/null
+  wait "$pid" 2> /dev/null
   ls "$T/model" > "$T/killed_ls.txt" 2>&1
   if [ -e "$T/model/model.safetensors" ] && ! "$NOVA" model info --model "$T/model" > /dev/null 2>&1; then
     echo "FAIL train killed: a model file that does not load"; fail=1
   fi
   if "$NOVA" "${args[@]}" --resume > "$T/resume.log" 2>&1; then
     if "$NOVA" model info --model "$T/model" > /dev/null 2>&1 && [ -f "$T/model/training.json" ]; then
-      echo "ok   train killed after 5 s ($(tr '\n' ' ' < "$T/killed_ls.txt")), resumed to a loadable model: $(grep -E 'resum|done' "$T/resume.log" | head -2 | tr '\n' ' ')"
+      echo "ok   train killed after its first checkpoint ($(tr '\n' ' ' < "$T/killed_ls.txt")), resumed to a loadable model: $(grep -E 'resum|done' "$T/resume.log" | head -2 | tr '\n' ' ')"
     else echo "FAIL train: resumed model does not load"; fail=1; fi
   else echo "FAIL train --resume: $(tail -1 "$T/resume.log")"; fail=1; fi
 fi
