@@ -9,19 +9,18 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cli.hpp"
+#include "scoped_temp_dir.hpp"
 #include "nova/nova.hpp"
 #include "nova/core/parse.hpp"
 
@@ -93,8 +92,9 @@ std::vector<nova::Detection> detections_from(const py::handle& boxes, const std:
   return dets;
 }
 
-// {"id": (M,) int64, "box": (M, 7), "label": [str], "score": (M,), "state": [str]}.
-py::dict tracks_dict(const std::vector<nova::TrackOutput>& tracks) {
+// {"id": (M,) int64, "box": (M, 7), "label": [str], "score": (M,), "state": [str]}; every state is
+// `fixed_state` when given.
+py::dict tracks_dict(const std::vector<nova::TrackOutput>& tracks, const char* fixed_state = nullptr) {
   const py::ssize_t m = static_cast<py::ssize_t>(tracks.size());
   py::array_t<std::int64_t> ids(m);
   py::array_t<double> boxes({m, py::ssize_t{7}}), scores(m);
@@ -105,7 +105,7 @@ py::dict tracks_dict(const std::vector<nova::TrackOutput>& tracks) {
     box_to(t.box, boxes.mutable_data() + 7 * i);
     scores.mutable_data()[i] = t.score;
     labels.append(t.label);
-    states.append(state_name(t.state));
+    states.append(fixed_state ? fixed_state : state_name(t.state));
   }
   py::dict d;
   d["id"] = ids;
@@ -116,15 +116,11 @@ py::dict tracks_dict(const std::vector<nova::TrackOutput>& tracks) {
   return d;
 }
 
-// One result frame as the tracks dict (state not kept in results: "reported").
+// One result frame as the tracks dict (results keep no state: "reported").
 py::dict result_frame_dict(const std::vector<nova::TrackedObject>& objs) {
   std::vector<nova::TrackOutput> t;
   for (const auto& o : objs) t.push_back(nova::TrackOutput{o.track_id, o.det.box, o.det.label, o.det.score});
-  py::dict d = tracks_dict(t);
-  py::list states;
-  for (std::size_t i = 0; i < objs.size(); ++i) states.append("reported");
-  d["state"] = states;
-  return d;
+  return tracks_dict(t, "reported");
 }
 
 // {"box": (N, 7), "label": [str], "score": (N,), "box2d": (N, 4) NaN where none, "alpha": (N,)}.
@@ -204,10 +200,6 @@ void run_cli(const std::string& name, const std::vector<std::string>& args, bool
   if (rc != 0) throw py::value_error("nova " + name + " failed (exit " + std::to_string(rc) + ")");
 }
 
-py::object json_to_python(const nlohmann::json& j) {
-  py::module_ json = py::module_::import("json");
-  return json.attr("loads")(j.dump());
-}
 
 }  // namespace
 
@@ -303,23 +295,16 @@ PYBIND11_MODULE(_nova, m) {
 
   m.def("evaluate", [](const std::string& protocol, const std::string& gt, const std::string& results,
                        std::optional<std::string> config, std::vector<std::string> extra, bool verbose) {
-          const auto dir = std::filesystem::temp_directory_path() /
-                           ("nova-eval-" + std::to_string(std::random_device{}()));
-          std::filesystem::create_directories(dir);
-          const std::string json_path = (dir / "eval.json").string();
+          // One scratch folder per call (calls may run at once: the GIL is released while evaluating).
+          static std::atomic<long> calls{0};
+          const nova::cli::ScopedTempDir scratch("nova-eval-" + std::to_string(calls++) + "-");
+          std::filesystem::create_directories(scratch.path());
+          const std::string json_path = (scratch.path() / "eval.json").string();
           std::vector<std::string> args = {"--protocol", protocol, "--gt", gt, "--results", results, "--json", json_path};
           if (config) args.insert(args.end(), {"--config", *config});
           args.insert(args.end(), extra.begin(), extra.end());
-          try {
-            run_cli("eval", args, verbose);
-            nlohmann::json j = nlohmann::json::parse(nova::read_text_file(json_path));
-            std::filesystem::remove_all(dir);
-            return json_to_python(j);
-          } catch (...) {
-            std::error_code ec;
-            std::filesystem::remove_all(dir, ec);
-            throw;
-          }
+          run_cli("eval", args, verbose);
+          return py::module_::import("json").attr("loads")(nova::read_text_file(json_path));
         },
         py::arg("protocol"), py::arg("gt"), py::arg("results"), py::arg("config") = py::none(),
         py::arg("extra_args") = std::vector<std::string>{}, py::arg("verbose") = false,

@@ -19,7 +19,7 @@ list(REMOVE_ITEM nova_cli_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 # The flag parser, the command registries and the helpers shared by both sides.
 add_library(nova_cli SHARED ${nova_cli_srcs})
 target_link_libraries(nova_cli PUBLIC nova_core nova_data nova_sim nova_track nova_assoc nova_experiment nova_eval
-                      nova_viz ${CMAKE_DL_LIBS})
+                      nova_viz nova_api ${CMAKE_DL_LIBS})
 target_include_directories(nova_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(nova_cli PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-semantic-interposition)
 if(NOVA_WITH_TORCH)

@@ -1,10 +1,11 @@
 #include "lm_module.hpp"
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <system_error>
+
+#include "nova/api/lm_module_loader.hpp"
 
 namespace nova::cli {
 namespace {
@@ -19,16 +20,7 @@ std::string try_load() {
 #ifndef NOVA_WITH_TORCH
   return "this nova was built without libtorch (NOVA_WITH_TORCH=OFF), so it has no language-model module";
 #else
-  const std::string path = lm_module_path();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return "the language-model module libnova_lm.so is missing (looked for " + path + ")";
-  // RTLD_GLOBAL: libtorch's own plugins resolve against what the module brought in.
-  if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
-    const char* why = dlerror();
-    return "cannot load the language-model module " + path + ": " + (why ? why : "unknown error");
-  }
-  return "";
+  return open_lm_module(lm_module_path());
 #endif
 }
 

@@ -31,19 +31,25 @@ std::string try_load() {
   for (const fs::path& p : candidates) {
     std::error_code ec;
     looked += (looked.empty() ? "" : ", ") + p.string();
-    if (!fs::is_regular_file(p, ec)) continue;
-    // RTLD_GLOBAL: libtorch's own plugins resolve against what the module brought in.
-    if (dlopen(p.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
-      const char* why = dlerror();
-      return "cannot load the language-model module " + p.string() + ": " + (why ? why : "unknown error");
-    }
-    return "";
+    if (fs::is_regular_file(p, ec)) return open_lm_module(p.string());
   }
   return "the language-model module libnova_lm.so was not found (looked for " + looked +
          "; set NOVA_LM_MODULE to its path)";
 }
 
 }  // namespace
+
+std::string open_lm_module(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    return "the language-model module libnova_lm.so is missing (looked for " + path + ")";
+  // RTLD_GLOBAL: libtorch's own plugins resolve against what the module brought in.
+  if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
+    const char* why = dlerror();
+    return "cannot load the language-model module " + path + ": " + (why ? why : "unknown error");
+  }
+  return "";
+}
 
 const std::string& load_lm_module_for_api() {
   static const std::string outcome = try_load();

@@ -11,4 +11,8 @@ namespace nova {
 // return the first outcome).
 const std::string& load_lm_module_for_api();
 
+// Loads the module at `path` (RTLD_GLOBAL, so libtorch's plugins resolve against it); "" when
+// loaded, else why not (missing, or the loader's message). The `nova` binary uses it too.
+std::string open_lm_module(const std::string& path);
+
 }  // namespace nova

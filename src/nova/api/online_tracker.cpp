@@ -139,17 +139,14 @@ const std::vector<TrackOutput>& OnlineTracker::step(const std::vector<Detection>
   std::vector<TrackedObject> row = objs;
   m.out.clear();
   m.out.reserve(row.size());
-  // Tracker::tracks() holds the live tracks; a reported object's state is its track's.
+  // A reported object's state is its track's. The tracker reports in the order of its live
+  // tracks (Tracker::tracks()), skipping some, so one forward walk finds each.
   const auto& live = m.tracker->tracks();
+  std::size_t k = 0;
   for (TrackedObject& o : row) {
     if (ego_pose) o.det.box = to_ego(o.det.box, *ego_pose);
-    TrackOutput t;
-    t.id = o.track_id;
-    t.box = o.det.box;
-    t.label = o.det.label;
-    t.score = o.det.score;
-    for (const Track& tr : live)
-      if (tr.id == o.track_id) t.state = tr.state;
+    while (k < live.size() && live[k].id != o.track_id) ++k;
+    TrackOutput t{o.track_id, o.det.box, o.det.label, o.det.score, k < live.size() ? live[k].state : TrackState::Active};
     m.out.push_back(std::move(t));
   }
   m.sequence.frames.push_back(std::move(row));

@@ -276,11 +276,12 @@ void Tracker::update_tracks(const std::vector<Match>& matches, std::vector<char>
     ++t.hits;
     t.misses = 0;
     t.score_sum += d.score;
+    const ClassTrackerConfig& cc = config_.for_class(t.label);  // the class after the vote
     const float judged = scores_.confidence_at(r, c);
-    t.credited_hits += config_.for_class(t.label).hit_credit == HitCredit::PYes && std::isfinite(judged)
+    t.credited_hits += cc.hit_credit == HitCredit::PYes && std::isfinite(judged)
                            ? std::clamp(static_cast<double>(judged), 0.0, 1.0)
                            : 1.0;
-    t.score_confirmed = t.score_confirmed || confirms_by_score(config_.for_class(t.label), d);
+    t.score_confirmed = t.score_confirmed || confirms_by_score(cc, d);
     if (config_.motion == MotionModel::ConstantVelocity) {
       Box3D z = d.box;
       correct_orientation(motion_[t.slot].yaw(), z.yaw);
