@@ -18,7 +18,7 @@ tracker:
   gate: none
   min_hits: 1
   max_age: 3                 # [frames] removed once misses > 3 (the paper states 30)
-  motion: none               # or constant_velocity (our extension: CV Kalman prediction for gating)
+  motion: none               # or constant_velocity (ours); the kinematic scorer always runs its CV (kinematic:)
   assignment: hungarian
   emit_lost: true
   lost_score: 0

@@ -15,6 +15,7 @@ novel: [pedestrian]
 # AB3DMOT's KITTI.yml, ego_com: false).
 kinematic:
   distance_scale: 50         # [m] p = 1 − d / 50 (monotone, so the assignment is unchanged)
+  # The tracker's motion model when this scorer runs: constant velocity, with these settings.
   report: state              # matched tracks report the Kalman state after the update
   noise:                     # P0 = diag(10·1₇, 10⁴·1₃), Q = diag(1₇, 0.01·1₃), R = I₇
     p0: [10, 10, 10, 10, 10, 10, 10, 10000, 10000, 10000]
@@ -30,7 +31,6 @@ kinematic:
     class_gate: true         # one tracker per class
     rule: threshold_after    # assign on every pair, then drop matches below the threshold
     distance_weight: 0
-    motion: none             # the scorer's own Kalman filter predicts
     warmup_output: true      # every track is reported while frame <= min_hits
     detection_threshold: none  # PointRCNN scores are raw logits; AB3DMOT filters none
     birth_threshold: none

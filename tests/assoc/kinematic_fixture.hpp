@@ -40,9 +40,11 @@ classes:
                                 "k.yaml");
 }
 
-// AB3DMOT-style tracker settings: per class, threshold after assignment.
+// AB3DMOT-style tracker settings: per class, threshold after assignment, the kinematic scorer's
+// motion model (constant velocity, reporting the Kalman state), as its factory sets it.
 inline TrackerConfig ab3dmot_tracker() {
   TrackerConfig c;
+  c.motion = kitti_like().motion;
   c.class_gate = true;
   c.rule = FeasibilityRule::ThresholdAfter;
   c.defaults.min_hits = 1;

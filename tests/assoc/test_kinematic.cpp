@@ -15,6 +15,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/track/tracker.hpp"
+#include "error_of.hpp"
 #include "kinematic_fixture.hpp"
 
 using namespace nova;
@@ -69,8 +70,10 @@ TEST(KinematicScorer, ScoresGatedPairsWithTheClassMetric) {
   // Frame 1: the car detection is 1 m ahead, the cyclist 1 m aside; velocities are still 0.
   std::vector<Track*> ptrs;
   std::vector<Track> copy = t.tracks();
-  for (auto& tr : copy) ptrs.push_back(&tr);
-  s.predict(ptrs, 1);
+  for (auto& tr : copy) {
+    tr.predicted = tr.last.box;  // the constant-velocity prediction, with velocities still 0
+    ptrs.push_back(&tr);
+  }
   std::vector<Detection> dets = {det(11, 0, "car"), det(20, 6, "cyclist")};
   std::vector<const Track*> cptrs(ptrs.begin(), ptrs.end());
   GateMask gate{2, 2, {1, 0, 0, 1}};
@@ -96,7 +99,7 @@ TEST(KinematicScorer, PredictionCarriesAFastCarThroughAMissedFrame) {
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
   EXPECT_LT(giou_3d(det(28.0, 0).box, det(36.0, 0).box), -0.2);  // the premise
-  EXPECT_NEAR(s.filter(t.tracks()[0]).velocity(0), 4.0, 0.15);
+  EXPECT_NEAR(t.motion().filter(t.tracks()[0]).velocity(0), 4.0, 0.15);
   // The reported box is the filter state, close to the detection.
   EXPECT_NEAR(out[0].det.box.x, 36.0, 0.3);
 }
@@ -121,7 +124,7 @@ TEST(KinematicScorer, OrientationFlipsDoNotTurnTheTrack) {
   t.begin_sequence("s");
   for (int f = 0; f < 10; ++f) t.step(frame(f, {det(0.5 * f, 0, "car", (f % 2) ? 0.3 + pi : 0.3)}));
   ASSERT_EQ(t.tracks().size(), 1u);
-  const double yaw = s.filter(t.tracks()[0]).box().yaw;
+  const double yaw = t.motion().filter(t.tracks()[0]).box().yaw;
   // The state stays at 0.3 or 0.3 ± π (never averaged to something in between).
   EXPECT_LT(std::min(angle_distance(yaw, 0.3), angle_distance(yaw, 0.3 + pi)), 0.05);
 }
@@ -172,8 +175,8 @@ TEST(ScorerRegistry, KittiPresetGivesTheKinematicBaseline) {
   const DatasetPreset gated = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_lm_motion_gated.yaml");
   const TrackerConfig lm = tracker_config_from_preset(gated, "lm");
   EXPECT_TRUE(lm.class_gate);
-  EXPECT_EQ(lm.motion, MotionModel::ConstantVelocity);
-  EXPECT_TRUE(lm.report_state);
+  EXPECT_EQ(lm.motion.model, MotionModel::ConstantVelocity);
+  EXPECT_EQ(lm.motion.report, ReportedBox::State);
   EXPECT_DOUBLE_EQ(lm.for_class("car").yes_threshold, 0.05);
   EXPECT_DOUBLE_EQ(*lm.for_class("pedestrian").gate, 2.0);
   EXPECT_DOUBLE_EQ(lm.distance_weight, 0.3);
@@ -181,8 +184,8 @@ TEST(ScorerRegistry, KittiPresetGivesTheKinematicBaseline) {
   const DatasetPreset release = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_nova_release.yaml");
   const TrackerConfig rel = tracker_config_from_preset(release, "lm");
   EXPECT_FALSE(rel.class_gate);
-  EXPECT_EQ(rel.motion, MotionModel::None);
-  EXPECT_FALSE(rel.report_state);
+  EXPECT_EQ(rel.motion.model, MotionModel::None);
+  EXPECT_EQ(rel.motion.report, ReportedBox::Detection);
   EXPECT_DOUBLE_EQ(rel.for_class("pedestrian").detection_threshold, 0.06);
   EXPECT_DOUBLE_EQ(rel.for_class("car").yes_threshold, 0.42);
   EXPECT_FALSE(rel.for_class("car").gate.has_value());
@@ -254,21 +257,22 @@ classes:
 )"),
                                                     "k.yaml");
   EXPECT_EQ(kc.for_class("pedestrian").metric, AffinityMetric::DistanceBev);
-  EXPECT_DOUBLE_EQ(kc.noise_for("pedestrian").q[7], 0.5);
-  EXPECT_DOUBLE_EQ(kc.noise_for("pedestrian").p0[7], 1e4);  // unlisted diagonals: the section's
-  EXPECT_DOUBLE_EQ(kc.noise_for("car").q[7], 0.01);
+  EXPECT_DOUBLE_EQ(kc.motion.noise_for("pedestrian").q[7], 0.5);
+  EXPECT_DOUBLE_EQ(kc.motion.noise_for("pedestrian").p0[7], 1e4);  // unlisted diagonals: the section's
+  EXPECT_DOUBLE_EQ(kc.motion.noise_for("car").q[7], 0.01);
   EXPECT_NE(error_of("classes: {pedestrian: {metric: dist_bev, threshold: 0}}").find("> 0"), std::string::npos);
   EXPECT_NE(error_of("classes: {car: {noise: {q: [1]}}}").find("kinematic.classes.car.noise.q"), std::string::npos);
 
   KinematicScorer s(kc);
-  Tracker t(ab3dmot_tracker(), s);
+  TrackerConfig c = ab3dmot_tracker();
+  c.motion = kc.motion;  // what the scorer's factory does (scorer_registry.cpp)
+  Tracker t(c, s);
   t.begin_sequence("s");
   t.step(frame(0, {det(5, 0, "pedestrian")}));
+  t.step(frame(1, {}));  // a miss: one predict, no update
   // The birth filter carries the class noise: after one predict, P[x][x] = 10 + 1e4 + q = 10012.
   std::vector<Track> copy = t.tracks();
-  std::vector<Track*> ptrs = {&copy[0]};
-  s.predict(ptrs, 1);
-  EXPECT_DOUBLE_EQ(s.filter(copy[0]).covariance()[0], 10.0 + 1e4 + 2.0);
+  EXPECT_DOUBLE_EQ(t.motion().filter(copy[0]).covariance()[0], 10.0 + 1e4 + 2.0);
   // (3, 4) m away in BEV and 3 m higher: BEV distance 5 m → p = 1 − 5/50 = 0.9 (3D would be √34).
   Detection d = det(8, 4, "pedestrian");
   d.box.z += 3;
@@ -295,8 +299,9 @@ TEST(ScorerRegistry, Ab3dmotPresetHoldsAb3dmotsKittiSettings) {
   EXPECT_TRUE(t.class_gate);
   EXPECT_TRUE(t.warmup_output);
   EXPECT_EQ(t.rule, FeasibilityRule::ThresholdAfter);
-  EXPECT_EQ(t.motion, MotionModel::None);
-  EXPECT_FALSE(kc.report_detection);
+  // The scorer's motion model is the tracker's: AB3DMOT's constant velocity, reporting the state.
+  EXPECT_EQ(t.motion.model, MotionModel::ConstantVelocity);
+  EXPECT_EQ(t.motion.report, ReportedBox::State);
   const std::map<std::string, std::tuple<AffinityMetric, double, AssignmentMethod, int, int>> expected = {
       {"car", {AffinityMetric::GIoU3D, -0.2, AssignmentMethod::Hungarian, 3, 1}},
       {"pedestrian", {AffinityMetric::GIoU3D, -0.4, AssignmentMethod::Greedy, 1, 3}},
@@ -317,11 +322,28 @@ TEST(ScorerRegistry, Ab3dmotPresetHoldsAb3dmotsKittiSettings) {
     EXPECT_LT(c.detection_threshold, -1e100) << label;
     EXPECT_LT(c.birth_threshold, -1e100) << label;
     EXPECT_FALSE(c.gate.has_value()) << label;
-    const KalmanNoise& n = kc.noise_for(label);
+    const KalmanNoise& n = t.motion.noise_for(label);
     for (int i = 0; i < 10; ++i) {
       EXPECT_EQ(n.p0[i], i < 7 ? 10.0 : 1e4);
       EXPECT_EQ(n.q[i], i < 7 ? 1.0 : 0.01);
     }
     for (int i = 0; i < 7; ++i) EXPECT_EQ(n.r[i], 1.0);
   }
+}
+
+TEST(ScorerRegistry, TheKinematicMotionModelIsTheOnlyOneItsScorersRunOn) {
+  // The kinematic scorer hands the tracker its motion model: constant velocity with the section's
+  // noise and report; a scorer section on that model may not set motion or report of its own.
+  DatasetPreset preset = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/kitti_ab3dmot.yaml");
+  preset.root["kinematic"]["report"] = "detection";
+  preset.root["kinematic"]["noise"]["q"] = YAML::Load("[2, 2, 2, 2, 2, 2, 2, 0.5, 0.5, 0.5]");
+  const ScorerSetup setup = make_scorer("kinematic", ScorerContext{preset, {}});
+  EXPECT_EQ(setup.tracker.motion.model, MotionModel::ConstantVelocity);
+  EXPECT_EQ(setup.tracker.motion.report, ReportedBox::Detection);
+  EXPECT_DOUBLE_EQ(setup.tracker.motion.noise_for("car").q[7], 0.5);
+  EXPECT_EQ(make_scorer("oracle", ScorerContext{preset, {}}).tracker.motion.report, ReportedBox::Detection);
+  preset.root["kinematic"]["tracker"]["motion"] = "none";
+  EXPECT_NE(nova::testing::error_of([&] { make_scorer("kinematic", ScorerContext{preset, {}}); })
+                .find("kitti_ab3dmot.yaml: kinematic.tracker.motion: this scorer runs on the kinematic scorer's motion model"),
+            std::string::npos);
 }

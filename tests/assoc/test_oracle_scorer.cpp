@@ -56,10 +56,9 @@ Sequence crossing_scene() {
 TEST(OracleScorer, ReproducesGroundTruthIdentitiesOnGroundTruthDetections) {
   Sequence s = crossing_scene();
   tie_sequence_to_gt(s, MatchMetric::Iou3d, 0.25, 2.0);
-  KinematicConfig k = kitti_like();
-  k.report_detection = true;
-  OracleScorer oracle(std::make_unique<KinematicScorer>(k));
+  OracleScorer oracle;
   TrackerConfig c = nova::testing::ab3dmot_tracker();
+  c.motion.report = ReportedBox::Detection;  // the boxes written are the (GT) detections
   Tracker t(c, oracle);
   const SequenceResult r = t.run(s);
   std::map<int, int> track_to_gt, gt_to_track;
@@ -82,7 +81,7 @@ TEST(OracleScorer, ReproducesGroundTruthIdentitiesOnGroundTruthDetections) {
 }
 
 TEST(OracleScorer, UntiedDetectionsNeverContinueATrack) {
-  OracleScorer oracle(std::make_unique<KinematicScorer>(kitti_like()));
+  OracleScorer oracle;
   Tracker t(nova::testing::ab3dmot_tracker(), oracle);
   t.begin_sequence("s");
   for (int i = 0; i < 4; ++i) {

@@ -149,7 +149,6 @@ TEST(PriorFusedScorer, FusedValueIsTheShrunkMarginAndStaysAccepted) {
     struct FixedPrior : KinematicScorer {
       double p = 0;
       using KinematicScorer::KinematicScorer;
-      void predict(std::span<Track* const>, int) override {}
       void score(const ScoreRequest&, PairScores& s) override { s.set(0, 0, static_cast<float>(p)); }
     };
     auto prior = std::make_unique<FixedPrior>(kitti_like());
@@ -242,7 +241,6 @@ TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
   // boxes that barely overlap) and p 0.9 (margin 0.833). The refiner says "No" (0.1) to both.
   struct TwoCellPrior : KinematicScorer {
     using KinematicScorer::KinematicScorer;
-    void predict(std::span<Track* const>, int) override {}
     void score(const ScoreRequest&, PairScores& s) override {
       s.set(0, 0, 0.45f);
       s.set(0, 1, 0.9f);

@@ -51,13 +51,17 @@ class TestScorer : public PairScorer {
         s.set(r, c, static_cast<float>(p));
       }
   }
-  void on_birth(Track& t) override { births.push_back(t.id); }
-  void on_match(Track& t, const Detection&) override { matched.push_back(t.id); }
-  void on_remove(const Track& t) override { removed.push_back(t.id); }
   int fail_at = -1, fatal_at = -1;
   std::map<std::pair<int, int>, double> table;
-  std::vector<int> births, matched, removed;
 };
+
+// Ids of the live tracks matched in the last step (births excluded: they have age 0).
+std::vector<int> matched_ids(const Tracker& t) {
+  std::vector<int> v;
+  for (const Track& tr : t.tracks())
+    if (tr.misses == 0 && tr.age > 0) v.push_back(tr.id);
+  return v;
+}
 
 TrackerConfig base_config() {
   TrackerConfig c;
@@ -85,7 +89,7 @@ TEST(Tracker, BirthAndIdentityThroughAOneFrameMiss) {
   EXPECT_EQ(t.tracks().size(), 1u);
   EXPECT_EQ(t.tracks()[0].state, TrackState::Lost);
   EXPECT_EQ(ids(t.step(frame(3, {det(0.6)}))), std::vector<int>{1});
-  EXPECT_EQ(s.births, std::vector<int>{1});
+  EXPECT_EQ(t.run_stats().births, 1);
   EXPECT_EQ(t.tracks()[0].hits, 3);
   EXPECT_EQ(t.tracks()[0].misses, 0);
   EXPECT_EQ(t.tracks()[0].age, 3);
@@ -128,10 +132,10 @@ TEST(Tracker, RemovedOnceMissesExceedMaxAge) {
   t.step(frame(1, {}));
   t.step(frame(2, {}));
   EXPECT_EQ(t.tracks().size(), 1u);  // misses 2 = max_age: still alive
-  EXPECT_TRUE(s.removed.empty());
+  EXPECT_EQ(t.last_frame_stats().removals, 0);
   t.step(frame(3, {}));
   EXPECT_TRUE(t.tracks().empty());  // misses 3 > max_age
-  EXPECT_EQ(s.removed, std::vector<int>{1});
+  EXPECT_EQ(t.last_frame_stats().removals, 1);
   EXPECT_EQ(ids(t.step(frame(4, {det(0)}))), std::vector<int>{2});  // a fresh identity
 }
 
@@ -208,10 +212,9 @@ TEST(Tracker, YesThresholdBeforeVersusThresholdAfter) {
     t.begin_sequence("seq");
     t.step(frame(0, {det(0), det(30)}));  // A = 1, B = 2
     s.table = {{{1, 0}, 0.95}, {{1, 1}, 0.45}, {{2, 0}, 0.55}, {{2, 1}, 0.0}};
-    s.matched.clear();
     t.step(frame(1, {det(0), det(60)}));
-    if (rule == FeasibilityRule::YesThresholdBefore) EXPECT_EQ(s.matched, std::vector<int>{1});
-    else EXPECT_EQ(s.matched, std::vector<int>{2});
+    if (rule == FeasibilityRule::YesThresholdBefore) EXPECT_EQ(matched_ids(t), std::vector<int>{1});
+    else EXPECT_EQ(matched_ids(t), std::vector<int>{2});
   }
 }
 
@@ -322,7 +325,7 @@ TEST(Tracker, ConstantVelocityMotionGatesOnThePrediction) {
     TestScorer s;
     TrackerConfig c = base_config();
     c.defaults.gate = 1.0;
-    c.motion = motion;
+    c.motion.model = motion;
     Tracker t(c, s);
     t.begin_sequence("seq");
     // First two frames 0.5 m apart (inside the gate either way) teach the filter a velocity.
@@ -429,8 +432,8 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   TrackerConfig c = base_config();
   c.defaults.max_age = 2;
   c.defaults.emit_lost = true;
-  c.motion = MotionModel::ConstantVelocity;
-  c.report_state = true;
+  c.motion.model = MotionModel::ConstantVelocity;
+  c.motion.report = ReportedBox::State;
   Tracker t(c, s);
   t.begin_sequence("seq");
   std::vector<TrackedObject> out;
@@ -441,11 +444,23 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].det.box.x, 6.0, 0.3);   // predicted on, not the last detection's 5.0
   EXPECT_GT(out[0].det.box.x, 5.5);
-  c.report_state = false;  // the release: the last matched detection
+  // report: detection — a matched frame writes the detection itself, a lost one still the
+  // prediction (the detection is stale); without motion (the release) the last detection.
+  c.motion.report = ReportedBox::Detection;
   Tracker t2(c, s);
   t2.begin_sequence("seq");
-  for (int f = 0; f < 6; ++f) t2.step(frame(f, {det(1.0 * f)}));
+  for (int f = 0; f < 5; ++f) t2.step(frame(f, {det(1.0 * f)}));
+  out = t2.step(frame(5, {det(5.0)}));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
   out = t2.step(frame(6, {}));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_GT(out[0].det.box.x, 5.5);
+  c.motion.model = MotionModel::None;
+  Tracker t3(c, s);
+  t3.begin_sequence("seq");
+  for (int f = 0; f < 6; ++f) t3.step(frame(f, {det(1.0 * f)}));
+  out = t3.step(frame(6, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
 }

@@ -111,8 +111,8 @@ TEST(TrackerConfig, ReportedScoreAndConfirmationKeys) {
 }
 
 TEST(TrackerConfig, ReportStateNeedsTheMotionModel) {
-  EXPECT_FALSE(parse("motion: constant_velocity").report_state);
-  EXPECT_TRUE(parse("motion: constant_velocity\nreport: state").report_state);
+  EXPECT_FALSE(parse("motion: constant_velocity").motion.report == nova::ReportedBox::State);
+  EXPECT_TRUE(parse("motion: constant_velocity\nreport: state").motion.report == nova::ReportedBox::State);
   EXPECT_NE(error_of("report: state").find("tracker.report: state needs motion: constant_velocity"), std::string::npos);
   EXPECT_NE(error_of("motion: constant_velocity\nreport: posterior").find("expected detection or state"),
             std::string::npos);

@@ -58,7 +58,9 @@ Sequence side_by_side() {
 
 ScorerSetup kinematic_setup() {
   ScorerSetup s;
-  s.scorer = std::make_unique<KinematicScorer>(KinematicConfig{});
+  const KinematicConfig k;
+  s.scorer = std::make_unique<KinematicScorer>(k);
+  s.tracker.motion = k.motion;  // as the kinematic factory sets it (scorer_registry.cpp)
   s.tracker.class_gate = true;
   s.tracker.rule = FeasibilityRule::ThresholdAfter;
   s.tracker.defaults.min_hits = 1;

@@ -79,11 +79,6 @@ const ClassAffinity& KinematicConfig::for_class(const std::string& label) const 
   return it == classes.end() ? defaults : it->second;
 }
 
-const KalmanNoise& KinematicConfig::noise_for(const std::string& label) const {
-  auto it = class_noise.find(label);
-  return it == class_noise.end() ? noise : it->second;
-}
-
 double KinematicConfig::to_p(AffinityMetric m, double a) const {
   switch (m) {
     case AffinityMetric::GIoU3D: return std::clamp((a + 1.0) * 0.5, 0.0, 1.0);
@@ -105,8 +100,8 @@ KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string
   check_known_keys(node, path, where, {"distance_scale", "report", "noise", "default", "classes", "tracker"});
   if (const YAML::Node r = node["report"]) {
     const std::string v = r.IsScalar() ? r.Scalar() : "";
-    if (v == "state") c.report_detection = false;
-    else if (v == "detection") c.report_detection = true;
+    if (v == "state") c.motion.report = ReportedBox::State;
+    else if (v == "detection") c.motion.report = ReportedBox::Detection;
     else throw key_error(path, where + ".report", "expected state or detection, got '" + v + "'");
   }
   if (const YAML::Node s = node["distance_scale"]) {
@@ -124,7 +119,7 @@ KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string
     read_diag(n["q"], path, w + ".q", out.q);
     read_diag(n["r"], path, w + ".r", out.r);
   };
-  if (const YAML::Node n = node["noise"]) read_noise(n, where + ".noise", c.noise);
+  if (const YAML::Node n = node["noise"]) read_noise(n, where + ".noise", c.motion.noise);
   if (const YAML::Node d = node["default"]) c.defaults = parse_affinity(d, path, where + ".default", c.defaults);
   if (const YAML::Node cls = node["classes"]) {
     if (!cls.IsMap()) throw key_error(path, where + ".classes", "expected a mapping of class: {metric, threshold}");
@@ -132,7 +127,7 @@ KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string
       const std::string label = kv.first.as<std::string>();
       c.classes[label] = parse_affinity(kv.second, path, where + ".classes." + label, c.defaults);
       // A class's noise starts from the section's and overrides the diagonals it lists.
-      if (const YAML::Node n = kv.second["noise"]) read_noise(n, where + ".classes." + label + ".noise", c.class_noise.try_emplace(label, c.noise).first->second);
+      if (const YAML::Node n = kv.second["noise"]) read_noise(n, where + ".classes." + label + ".noise", c.motion.class_noise.try_emplace(label, c.motion.noise).first->second);
     }
   }
   // p = 1 − d / scale saturates at the scale, so a distance threshold must lie below it.
@@ -153,18 +148,18 @@ std::string format_kinematic_config(const KinematicConfig& c) {
     o << "]";
   };
   o << "kinematic:\n  distance_scale: " << c.distance_scale << "\n  report: "
-    << (c.report_detection ? "detection" : "state") << "\n  noise:\n    p0: ";
-  list(c.noise.p0);
+    << to_string(c.motion.report) << "\n  noise:\n    p0: ";
+  list(c.motion.noise.p0);
   o << "\n    q: ";
-  list(c.noise.q);
+  list(c.motion.noise.q);
   o << "\n    r: ";
-  list(c.noise.r);
+  list(c.motion.noise.r);
   o << "\n  default: {metric: " << to_string(c.defaults.metric) << ", threshold: " << c.defaults.threshold << "}\n";
   if (!c.classes.empty()) o << "  classes:\n";
   for (const auto& [label, a] : c.classes) {
     o << "    " << label << ": {metric: " << to_string(a.metric) << ", threshold: " << a.threshold
       << "}  # p_yes >= " << c.to_p(a.metric, a.threshold) << "\n";
-    if (auto it = c.class_noise.find(label); it != c.class_noise.end()) {
+    if (auto it = c.motion.class_noise.find(label); it != c.motion.class_noise.end()) {
       o << "    " << label << ".noise: {p0: ";
       list(it->second.p0);
       o << ", q: ";

@@ -22,7 +22,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "nova/track/kalman_box_filter.hpp"
+#include "nova/track/track_motion.hpp"
 #include "nova/track/tracker_config.hpp"
 
 namespace nova {
@@ -36,16 +36,16 @@ struct ClassAffinity {
 
 struct KinematicConfig {
   double distance_scale = 50.0;  // [m]
-  // Box reported for a track matched this frame: the Kalman state (AB3DMOT) or the detection
-  // itself. Lost tracks always report the Kalman prediction.
-  bool report_detection = false;
-  KalmanNoise noise;
+  // The motion model this scorer's affinities are measured from: constant velocity always, with
+  // the section's `noise:` (per class: classes.X.noise) and `report:` (state = AB3DMOT: the Kalman
+  // posterior of a matched track; detection: its detection; a lost track: the prediction either
+  // way). The tracker owns and runs it (track/track_motion.hpp); the scorer only reads
+  // Track::predicted.
+  MotionConfig motion{MotionModel::ConstantVelocity, ReportedBox::State, {}, {}};
   ClassAffinity defaults;
   std::map<std::string, ClassAffinity> classes;
-  std::map<std::string, KalmanNoise> class_noise;  // per-class `noise:` (else `noise`)
 
   const ClassAffinity& for_class(const std::string& label) const;
-  const KalmanNoise& noise_for(const std::string& label) const;
   double to_p(AffinityMetric m, double affinity) const;   // affinity → p_yes
   double threshold_p(const std::string& label) const;      // class threshold as p_yes
 };

@@ -6,14 +6,6 @@ namespace nova {
 
 KinematicScorer::KinematicScorer(KinematicConfig config) : config_(std::move(config)) {}
 
-void KinematicScorer::predict(std::span<Track* const> tracks, int) {
-  for (Track* t : tracks) {
-    KalmanBoxFilter& f = filters_[t->slot];
-    f.predict();
-    t->predicted = f.box();
-  }
-}
-
 void KinematicScorer::score(const ScoreRequest& req, PairScores& scores) {
   for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r) {
     const Track& t = *req.tracks[r];
@@ -31,23 +23,6 @@ void KinematicScorer::score(const ScoreRequest& req, PairScores& scores) {
       scores.set(r, c, static_cast<float>(config_.to_p(a.metric, aff)));
     }
   }
-}
-
-void KinematicScorer::on_birth(Track& track) {
-  if (filters_.size() <= track.slot) filters_.resize(track.slot + 1);
-  filters_[track.slot] = KalmanBoxFilter(track.last.box, config_.noise_for(track.label));
-}
-
-void KinematicScorer::on_match(Track& track, const Detection& det) {
-  KalmanBoxFilter& f = filters_[track.slot];
-  Box3D z = det.box;
-  correct_orientation(f.yaw(), z.yaw);
-  f.update(z);
-}
-
-Box3D KinematicScorer::report_box(const Track& track) const {
-  if (config_.report_detection && track.misses == 0) return track.last.box;
-  return filters_[track.slot].box();
 }
 
 std::optional<double> KinematicScorer::yes_threshold(const std::string& label) const {

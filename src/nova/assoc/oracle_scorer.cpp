@@ -1,18 +1,6 @@
 #include "nova/assoc/oracle_scorer.hpp"
 
-#include "nova/core/error.hpp"
-
 namespace nova {
-
-namespace {
-PairScorer& checked(const std::unique_ptr<PairScorer>& p) {
-  if (!p) throw Error("OracleScorer: needs a scorer for motion and reporting");
-  return *p;
-}
-}  // namespace
-
-OracleScorer::OracleScorer(std::unique_ptr<PairScorer> motion)
-    : ForwardingScorer(checked(motion)), motion_(std::move(motion)) {}
 
 void OracleScorer::score(const ScoreRequest& req, PairScores& scores) {
   for (int r = 0; r < static_cast<int>(req.tracks.size()); ++r) {

@@ -36,16 +36,9 @@ void PriorFusedScorer::begin_sequence(const std::string& name) {
   refiner_->begin_sequence(name);
 }
 
-// Only the prior predicts: Track::predicted is its motion model's box.
-void PriorFusedScorer::predict(std::span<Track* const> tracks, int frame) {
-  vetoed_col_.clear();  // every frame starts with no vetoed detection (score() may not run)
-  prior_->predict(tracks, frame);
-}
-
 void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   prior_->score(req, scores);
   scores.keep_reference();  // the prior's own decision, for the tracker's "changed" count
-  vetoed_col_.assign(req.detections.size(), 0);
   const int rows = static_cast<int>(req.tracks.size()), cols = static_cast<int>(req.detections.size());
   refine_mask_.rows = rows;
   refine_mask_.cols = cols;
@@ -77,7 +70,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (observer_)
         observer_(RefinedCell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, veto});
       if (veto) {
-        vetoed_col_[c] = 1;
+        if (fusion_.suppress_vetoed) scores.veto_birth(c);
         scores.clear(r, c);
         ++stats_.vetoed;
         continue;
@@ -98,26 +91,6 @@ std::string PriorFusedScorer::run_summary() const {
   std::snprintf(pct, sizeof pct, "%.1f", stats_.vetoed_percent());
   return refiner_->name() + " scored " + std::to_string(stats_.refined) + " pairs the " + prior_->name() +
          " scorer accepted and vetoed " + std::to_string(stats_.vetoed) + " (" + pct + " %)";
-}
-
-void PriorFusedScorer::on_match(Track& track, const Detection& det) {
-  prior_->on_match(track, det);
-  refiner_->on_match(track, det);
-}
-
-void PriorFusedScorer::on_birth(Track& track) {
-  prior_->on_birth(track);
-  refiner_->on_birth(track);
-}
-
-void PriorFusedScorer::on_miss(Track& track) {
-  prior_->on_miss(track);
-  refiner_->on_miss(track);
-}
-
-void PriorFusedScorer::on_remove(const Track& track) {
-  prior_->on_remove(track);
-  refiner_->on_remove(track);
 }
 
 }  // namespace nova

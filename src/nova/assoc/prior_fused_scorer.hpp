@@ -1,15 +1,16 @@
 #pragma once
 // PriorFusedScorer — a second scorer refining a prior one (ours, on top of docs/design.md §1.5).
 //
-// The prior (the kinematic AB3DMOT scorer) owns everything about motion: it predicts each track,
-// is updated on matches, reports the boxes and states the per-class match thresholds, so with
-// weight = veto = 0 the fused tracker is the prior's tracker, bit for bit. The refiner (the
+// The prior (the kinematic AB3DMOT scorer, on the tracker's motion model) scores every gated pair
+// and states the per-class match thresholds, so with weight = veto = 0 the fused tracker is the
+// prior's tracker, bit for bit. The refiner (the
 // language model) is asked only about the cells the prior would accept (p_prior >= the prior's
 // threshold t for the track's class; with weight 0, only those with margin m <= veto_margin,
 // m defined below), and changes them:
 //   p_refiner <  veto and m <= veto_margin
 //                      → the cell becomes infeasible (a clear "No" overrules weak geometry),
-//                        and with suppress_vetoed the detection may not start a track either;
+//                        and with suppress_vetoed the detection may not start a track either
+//                        (PairScores::veto_birth);
 //   otherwise          → the prior's margin above its threshold t, m = (p_prior − t) / (1 − t),
 //                        becomes max(0, m − weight · (1 − p_refiner)), and p = t + m · (1 − t).
 // Margins keep the weight independent of the prior's metric (GIoU maps to p in [0, 1], a 2 m
@@ -68,23 +69,13 @@ class PriorFusedScorer : public PairScorer {
 
   std::string name() const override { return refiner_->name() + "+" + prior_->name(); }
   void begin_sequence(const std::string& sequence_name) override;
-  void predict(std::span<Track* const> tracks, int frame) override;
   void score(const ScoreRequest& request, PairScores& scores) override;
-  void on_match(Track& track, const Detection& det) override;
-  void on_birth(Track& track) override;
-  void on_miss(Track& track) override;
-  void on_remove(const Track& track) override;
-  Box3D report_box(const Track& track) const override { return prior_->report_box(track); }
   std::optional<double> yes_threshold(const std::string& track_label) const override {
     return prior_->yes_threshold(track_label);
   }
 
   // "lm scored 1234 pairs the kinematic scorer accepted and vetoed 10 (0.8 %)".
   std::string run_summary() const override;
-  // With suppress_vetoed: false for a detection vetoed in the frame just scored.
-  bool may_start_track(std::size_t c) const override {
-    return !fusion_.suppress_vetoed || c >= vetoed_col_.size() || !vetoed_col_[c];
-  }
 
   const PriorFusionStats& stats() const { return stats_; }
 
@@ -97,7 +88,6 @@ class PriorFusedScorer : public PairScorer {
   std::unique_ptr<PairScorer> prior_, refiner_;
   PriorFusion fusion_;
   PriorFusionStats stats_;
-  std::vector<char> vetoed_col_;  // per detection column of the current frame: vetoed by some track
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class

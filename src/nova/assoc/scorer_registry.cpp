@@ -116,12 +116,23 @@ TrackerConfig tracker_config_from_preset(const DatasetPreset& preset, const std:
   return c;
 }
 
+void reject_motion_keys(const DatasetPreset& preset, const std::string& scorer_section) {
+  const YAML::Node s = preset.section(scorer_section);
+  if (!s || !s.IsMap() || !s["tracker"] || !s["tracker"].IsMap()) return;
+  for (const char* key : {"motion", "report"})
+    if (s["tracker"][key])
+      throw Error(preset.path + ": " + scorer_section + ".tracker." + key +
+                  ": this scorer runs on the kinematic scorer's motion model (set kinematic.noise / kinematic.report)");
+}
+
 ScorerSetup make_kinematic_scorer(const ScorerContext& ctx) {
+  reject_motion_keys(ctx.preset, "kinematic");
   ScorerSetup s;
   const YAML::Node section = ctx.preset.section("kinematic");
   KinematicConfig kc = parse_kinematic_config(section, ctx.preset.path);
   if (section && section.IsMap()) check_class_names(ctx.preset, section["classes"], "kinematic.classes");
   s.tracker = tracker_config_from_preset(ctx.preset, "kinematic");
+  s.tracker.motion = kc.motion;  // the scorer's affinities are measured from this motion model
   s.description = format_kinematic_config(kc);
   s.scorer = std::make_unique<KinematicScorer>(std::move(kc));
   return s;
@@ -152,7 +163,7 @@ ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
     << "\n  iou: " << tie.min_iou << "\n  distance: " << tie.max_distance
     << "\n  same_class: " << (tie.same_class ? "true" : "false") << "\n";
   s.description += d.str();
-  s.scorer = std::make_unique<OracleScorer>(std::move(s.scorer));
+  s.scorer = std::make_unique<OracleScorer>();
   s.gt_tie = tie;
   return s;
 }

@@ -78,6 +78,10 @@ struct ScorerRegistrar {
   ScorerRegistrar(const std::string& name, ScorerFactory factory) { register_scorer(name, std::move(factory)); }
 };
 
+// A scorer on the kinematic scorer's motion model (kinematic.noise / kinematic.report) may not set
+// its own: throws nova::Error naming `<scorer_section>.tracker.motion` (or `.report`) when it does.
+void reject_motion_keys(const DatasetPreset& preset, const std::string& scorer_section);
+
 // The built-in kinematic scorer's factory (also used by benchmarks and tests).
 ScorerSetup make_kinematic_scorer(const ScorerContext& context);
 // The built-in oracle (assoc/oracle_scorer.hpp): the kinematic scorer's motion, lifecycle and

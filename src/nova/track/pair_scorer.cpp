@@ -15,6 +15,7 @@ void PairScores::reset(int r, int c) {
   evaluated.assign(static_cast<std::size_t>(r) * c, 0);
   has_reference = false;
   has_confidence = false;
+  birth_vetoed.clear();
 }
 
 }  // namespace nova

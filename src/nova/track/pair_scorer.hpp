@@ -4,25 +4,18 @@
 // evaluated. The kinematic scorer (assoc/kinematic_scorer.hpp) and the language-model scorer
 // (assoc/lm/) implement it; the tracker, the benchmarks and the ablations treat them alike.
 //
-// Call order per frame, driven by Tracker::step (tracker.hpp):
-//   1. predict(tracks, frame)   — every live track, before gating. Set Track::predicted (the box
-//                                 used for gating and the distance term); default keeps last.box.
-//   2. score(request, scores)   — ONE call with ALL tracks × ALL detections of the frame and the
-//                                 gate mask, so a batched scorer can put every gated pair into a
-//                                 single forward pass (and share each track's history prefix
-//                                 across its candidates). Fill scores.p for the cells it evaluates
-//                                 and mark them in scores.evaluated; cells left unevaluated are
-//                                 infeasible. Evaluating a gated-out cell is allowed (it stays
-//                                 infeasible); skipping gated-in cells is how a scorer prunes.
-//   3. on_match(track, det)     — after the tracker appended det to track.history and made it the
-//                                 track's last detection (e.g. Kalman update).
-//   4. on_birth(track)          — a new track from an unmatched detection (history = {det}).
-//   5. on_miss(track)           — a live track without a match this frame (misses already +1).
-//   6. on_remove(track)         — the track is dropped (misses > max_age); free per-track state.
-//   7. report_box(track)        — the box written for the track this frame (default: the last
-//                                 detection's box; the Kalman scorer reports its state).
-// begin_sequence() resets per-sequence state. Track::slot is a small dense index (stable for a
-// track's life, reused after its removal) for scorer-private per-track storage.
+// A scorer only scores: the tracker owns motion (track/track_motion.hpp sets Track::predicted
+// before score() is called), the lifecycle and the reported boxes. Per frame, Tracker::step calls
+//   score(request, scores)   — ONE call with ALL tracks × ALL detections of the frame and the
+//                              gate mask, so a batched scorer can put every gated pair into a
+//                              single forward pass (and share each track's history prefix
+//                              across its candidates). Fill scores.p for the cells it evaluates
+//                              and mark them in scores.evaluated; cells left unevaluated are
+//                              infeasible. Evaluating a gated-out cell is allowed (it stays
+//                              infeasible); skipping gated-in cells is how a scorer prunes.
+//                              A scorer may also mark a column's detection as one that must not
+//                              start a track this frame (PairScores::veto_birth).
+// begin_sequence() resets per-sequence state.
 //
 // What a scorer sees of a track: Track::history = the last L matched Detections, oldest first,
 // each with frame index, canonical label, score and box (association frame) — exactly the input
@@ -83,6 +76,14 @@ struct PairScores {
     return has_confidence ? confidence[static_cast<std::size_t>(r) * cols + c]
                           : std::numeric_limits<float>::quiet_NaN();
   }
+  // Columns whose detection may not start a track this frame, when left unmatched (a refiner that
+  // vetoed it, PriorFusion::suppress_vetoed); empty = none.
+  std::vector<std::uint8_t> birth_vetoed;
+  void veto_birth(int c) {
+    if (birth_vetoed.empty()) birth_vetoed.assign(static_cast<std::size_t>(cols), 0);
+    birth_vetoed[static_cast<std::size_t>(c)] = 1;
+  }
+  bool may_start_track(int c) const { return birth_vetoed.empty() || !birth_vetoed[static_cast<std::size_t>(c)]; }
   void keep_reference() {
     reference_p = p;
     reference_evaluated = evaluated;
@@ -107,22 +108,13 @@ class PairScorer {
   virtual ~PairScorer() = default;
   virtual std::string name() const = 0;
   virtual void begin_sequence(const std::string& sequence_name) {}
-  virtual void predict(std::span<Track* const> tracks, int frame) {}
   virtual void score(const ScoreRequest& request, PairScores& scores) = 0;
-  virtual void on_match(Track& track, const Detection& det) {}
-  virtual void on_birth(Track& track) {}
-  virtual void on_miss(Track& track) {}
-  virtual void on_remove(const Track& track) {}
-  virtual Box3D report_box(const Track& track) const { return track.last.box; }
   // A scorer whose p has its own calibrated match threshold for a class states it here (the
   // kinematic scorer maps AB3DMOT's per-class GIoU / distance thresholds); nullopt = use the
   // tracker config's yes_threshold.
   virtual std::optional<double> yes_threshold(const std::string& track_label) const { return std::nullopt; }
   // One line on what the scorer did over the run so far (printed by `nova track`); "" = nothing.
   virtual std::string run_summary() const { return ""; }
-  // Whether the detection in column `c` of this frame (the columns of score()) may start a track
-  // when it is left unmatched; asked after association. A refiner that vetoed it can say no.
-  virtual bool may_start_track(std::size_t c) const { return true; }
 };
 
 }  // namespace nova

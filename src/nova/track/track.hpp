@@ -1,6 +1,6 @@
 #pragma once
 // Track — one tracked object as the tracker loop (docs/design.md §1.5) keeps it: identity, the last L
-// observations, the counters of the lifecycle, and the box the scorer predicted for this frame.
+// observations, the counters of the lifecycle, and the box its motion model predicts for this frame.
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -30,8 +30,8 @@ struct Track {
   // This is exactly what the language-model prompt serialises (docs/design.md §1.2).
   std::vector<Detection> history;
   Detection last;                  // the last matched detection (== history.back())
-  Box3D predicted;                 // box used for gating and the distance cost this frame; the
-                                   // scorer's predict hook sets it (default: last.box)
+  Box3D predicted;                 // box used for gating, scoring and the distance cost this frame,
+                                   // from the motion model (track_motion.hpp; none: last.box)
   int hits = 0;                    // matched detections in total, the birth detection included
   int misses = 0;                  // frames since the last match (AB3DMOT's time_since_update)
   int age = 0;                     // frames since birth
@@ -40,8 +40,8 @@ struct Track {
   // match 1, or the judge's p_yes of that match (PairScores::confidence) under hit_credit: p_yes.
   double credited_hits = 0;
   bool score_confirmed = false;    // a matched detection reached the class's confirm_score
-  std::size_t slot = 0;            // scorer-private per-track storage index (set by the tracker,
-                                   // stable for the track's life, reused after removal)
+  std::size_t slot = 0;            // dense per-track storage index (the motion model's filters, a
+                                   // scorer's caches): stable for the track's life, reused after removal
 };
 
 }  // namespace nova

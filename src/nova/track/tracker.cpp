@@ -66,7 +66,8 @@ void RunStats::add(const FrameStats& f) {
   scorer_failures += f.scorer_failed ? 1 : 0;
 }
 
-Tracker::Tracker(TrackerConfig config, PairScorer& scorer) : config_(std::move(config)), scorer_(scorer) {}
+Tracker::Tracker(TrackerConfig config, PairScorer& scorer)
+    : config_(std::move(config)), scorer_(scorer), motion_(config_.motion) {}
 
 void Tracker::begin_sequence(const std::string& name) {
   tracks_.clear();
@@ -100,12 +101,8 @@ void Tracker::new_track(const Detection& det) {
   } else {
     t.slot = next_slot_++;
   }
-  if (config_.motion == MotionModel::ConstantVelocity) {
-    if (motion_.size() <= t.slot) motion_.resize(t.slot + 1);
-    motion_[t.slot] = KalmanBoxFilter(det.box, KalmanNoise{});
-  }
+  motion_.start(t);
   tracks_.push_back(std::move(t));
-  scorer_.on_birth(tracks_.back());
   ++frame_stats_.births;
 }
 
@@ -118,6 +115,7 @@ void Tracker::associate(int frame_index, std::vector<Match>& matches) {
   if (frame_stats_.gated_pairs == 0) return;
 
   scores_.reset(nt, nd);
+  frame_scored_ = true;
   try {
     ScoreRequest req{frame_index, track_ptrs_, dets_, &gate_};
     scorer_.score(req, scores_);
@@ -209,8 +207,10 @@ const std::vector<TrackedObject>& Tracker::step(const Frame& frame) {
   ++frame_count_;
   out_.clear();
   select_detections(frame);
+  frame_scored_ = false;
   std::vector<Match> matches;
-  if (predict_tracks(frame.index)) associate(frame.index, matches);
+  predict_tracks();
+  associate(frame.index, matches);
   frame_stats_.matches = static_cast<int>(matches.size());
   std::vector<char> det_matched(dets_.size(), 0);
   update_tracks(matches, det_matched);
@@ -234,31 +234,14 @@ void Tracker::select_detections(const Frame& frame) {
   frame_stats_.used_detections = static_cast<int>(dets_.size());
 }
 
-// 2. Every live track's box for this frame (Track::predicted): the tracker's own constant-velocity
-// filter when configured, then the scorer's predict hook. False when the scorer failed (counted).
-bool Tracker::predict_tracks(int frame_index) {
+// 2. Every live track's box for this frame (Track::predicted), from the motion model.
+void Tracker::predict_tracks() {
   track_ptrs_.clear();
   for (Track& t : tracks_) {
-    if (config_.motion == MotionModel::ConstantVelocity) {
-      motion_[t.slot].predict();
-      t.predicted = motion_[t.slot].box();
-    } else {
-      t.predicted = t.last.box;
-    }
+    t.predicted = motion_.predict(t);
     track_ptrs_.push_back(&t);
   }
   frame_stats_.tracks = static_cast<int>(track_ptrs_.size());
-  try {
-    scorer_.predict(track_ptrs_, frame_index);
-  } catch (const FatalError&) {
-    throw;
-  } catch (const std::exception& e) {
-    frame_stats_.scorer_failed = true;
-    if (run_stats_.first_scorer_error.empty())
-      run_stats_.first_scorer_error = "frame " + std::to_string(frame_index) + ": " + e.what();
-    return false;
-  }
-  return true;
 }
 
 // 3. Matched tracks take their detection (history, class vote, counters, motion update); the
@@ -282,12 +265,7 @@ void Tracker::update_tracks(const std::vector<Match>& matches, std::vector<char>
                            ? std::clamp(static_cast<double>(judged), 0.0, 1.0)
                            : 1.0;
     t.score_confirmed = t.score_confirmed || confirms_by_score(cc, d);
-    if (config_.motion == MotionModel::ConstantVelocity) {
-      Box3D z = d.box;
-      correct_orientation(motion_[t.slot].yaw(), z.yaw);
-      motion_[t.slot].update(z);
-    }
-    scorer_.on_match(t, d);
+    motion_.update(t, d.box);
     track_matched[r] = det_matched[c] = 1;
   }
   for (std::size_t r = 0; r < track_ptrs_.size(); ++r) {
@@ -295,7 +273,6 @@ void Tracker::update_tracks(const std::vector<Match>& matches, std::vector<char>
     ++t.age;
     if (track_matched[r]) continue;
     ++t.misses;
-    scorer_.on_miss(t);
   }
 }
 
@@ -304,7 +281,6 @@ void Tracker::prune_tracks() {
   for (Track& t : tracks_) {
     if (t.misses > config_.for_class(t.label).max_age) {
       t.state = TrackState::Removed;
-      scorer_.on_remove(t);
       free_slots_.push_back(t.slot);
       ++frame_stats_.removals;
     }
@@ -319,7 +295,7 @@ void Tracker::spawn_tracks(const std::vector<char>& det_matched) {
     if (det_matched[c]) continue;
     const Detection& d = dets_[c];
     if (!(d.score >= config_.for_class(d.label).birth_threshold) || !is_valid_box(d.box)) continue;
-    if (!scorer_.may_start_track(c)) continue;
+    if (frame_scored_ && !scores_.may_start_track(static_cast<int>(c))) continue;
     new_track(d);
   }
 }
@@ -340,8 +316,7 @@ void Tracker::report_tracks(int frame_index) {
     o.det = t.last;
     o.det.label = t.label;  // the track's class (track_class), not necessarily the last detection's
     o.det.frame = frame_index;
-    // A lost track's last detection is stale; the motion state has moved on with the object.
-    o.det.box = config_.report_state ? motion_[t.slot].box() : scorer_.report_box(t);
+    o.det.box = motion_.reported_box(t);
     o.det.score = reported_score(cc, t);
     if (t.misses > 0 && cc.lost_score) o.det.score = *cc.lost_score;
     out_.push_back(std::move(o));

@@ -1,7 +1,7 @@
 #pragma once
 // Tracker — the online frame loop of docs/design.md §1.5 behind the PairScorer seam:
-//   filter detections (per-class detection threshold) → motion prediction (none / CV Kalman)
-//   → scorer.predict → gate → scorer.score
+//   filter detections (per-class detection threshold) → motion prediction (track_motion.hpp:
+//   none / CV Kalman) → gate → scorer.score
 //   → cost (1 − p) + w·distance with the feasibility rule → Hungarian / greedy per class
 //   → update matched tracks, age unmatched ones, remove those with misses > max_age, birth
 //   → emit active tracks (+ lost ones when configured).
@@ -18,7 +18,7 @@
 
 #include "nova/data/tracking_result.hpp"
 #include "nova/track/assignment.hpp"
-#include "nova/track/kalman_box_filter.hpp"
+#include "nova/track/track_motion.hpp"
 #include "nova/track/pair_scorer.hpp"
 #include "nova/track/tracker_config.hpp"
 
@@ -69,11 +69,12 @@ class Tracker {
   const FrameStats& last_frame_stats() const { return frame_stats_; }
   const RunStats& run_stats() const { return run_stats_; }
   const TrackerConfig& config() const { return config_; }
+  const TrackMotion& motion() const { return motion_; }  // the tracks' motion model (filters by slot)
 
  private:
   // The stages of step(), in order (tracker.cpp).
   void select_detections(const Frame& frame);
-  bool predict_tracks(int frame_index);
+  void predict_tracks();
   void associate(int frame_index, std::vector<Match>& matches);
   void update_tracks(const std::vector<Match>& matches, std::vector<char>& det_matched);
   void prune_tracks();
@@ -93,13 +94,14 @@ class Tracker {
   int next_id_ = 1;
   int frame_count_ = 0;  // frames stepped in this sequence (1-based after the first step)
   std::vector<std::size_t> free_slots_;
-  std::vector<KalmanBoxFilter> motion_;  // by Track::slot, when config_.motion is ConstantVelocity
+  TrackMotion motion_;  // the tracks' motion model (config_.motion), by Track::slot
   std::size_t next_slot_ = 0;
   // Per-frame scratch, kept to avoid reallocations.
   std::vector<Detection> dets_;
   std::vector<Track*> track_ptrs_;
   GateMask gate_;
   PairScores scores_;
+  bool frame_scored_ = false;  // scores_ belongs to this frame (the scorer was asked)
   CostMatrix sub_cost_;
   // Assignment groups of the frame (set by associate, read by solve): per track row, per detection
   // column, and the distinct ones in order of first appearance among the rows.

@@ -151,7 +151,6 @@ void format_class(std::ostringstream& o, const ClassTrackerConfig& c, const std:
 }  // namespace
 
 const char* to_string(AssignmentMethod m) { return m == AssignmentMethod::Hungarian ? "hungarian" : "greedy"; }
-const char* to_string(MotionModel m) { return m == MotionModel::None ? "none" : "constant_velocity"; }
 const char* to_string(ReportedScore s) { return s == ReportedScore::Detection ? "detection" : "mean"; }
 const char* to_string(HitCredit c) { return c == HitCredit::One ? "one" : "p_yes"; }
 const char* to_string(FeasibilityRule r) {
@@ -219,17 +218,17 @@ void apply_tracker_config(const YAML::Node& node, const std::string& path, const
   }
   if (node["motion"]) {
     const std::string s = read_string(node["motion"], path, where, "motion");
-    if (s == "none") config.motion = MotionModel::None;
-    else if (s == "constant_velocity") config.motion = MotionModel::ConstantVelocity;
+    if (s == "none") config.motion.model = MotionModel::None;
+    else if (s == "constant_velocity") config.motion.model = MotionModel::ConstantVelocity;
     else throw key_error(path, where, "motion", "expected none or constant_velocity, got '" + s + "'");
   }
   if (node["report"]) {
     const std::string s = read_string(node["report"], path, where, "report");
-    if (s == "detection") config.report_state = false;
-    else if (s == "state") config.report_state = true;
+    if (s == "detection") config.motion.report = ReportedBox::Detection;
+    else if (s == "state") config.motion.report = ReportedBox::State;
     else throw key_error(path, where, "report", "expected detection or state, got '" + s + "'");
   }
-  if (config.report_state && config.motion != MotionModel::ConstantVelocity)
+  if (config.motion.report == ReportedBox::State && config.motion.model != MotionModel::ConstantVelocity)
     throw key_error(path, where, "report", "state needs motion: constant_velocity (there is no state to report)");
   if (node["warmup_output"]) config.warmup_output = read_bool(node["warmup_output"], path, where, "warmup_output");
   if (node["output_score"]) {
@@ -277,8 +276,8 @@ std::string format_tracker_config(const TrackerConfig& c) {
   o << "  track_class: " << (c.track_class == TrackClassRule::Vote ? "vote" : "last") << "\n";
   o << "  rule: " << to_string(c.rule) << "\n";
   o << "  distance_weight: " << c.distance_weight << "\n";
-  o << "  motion: " << to_string(c.motion) << "\n";
-  o << "  report: " << (c.report_state ? "state" : "detection") << "\n";
+  o << "  motion: " << to_string(c.motion.model) << "\n";
+  o << "  report: " << to_string(c.motion.report) << "\n";
   o << "  warmup_output: " << (c.warmup_output ? "true" : "false") << "\n";
   o << "  output_score: " << (c.output_score == OutputScore::TrackMean ? "track_mean" : "frame") << "\n";
   format_class(o, c.defaults, "  ");

@@ -17,10 +17,14 @@
 //                                #   then drop matches with p < yes thr (AB3DMOT)
 //     distance_weight: 0.1       # w in cost = (1 - p) + w * distance [1/m]
 //     motion: none               # none: gate/measure distances from the last box (the release);
-//                                # constant_velocity: from a CV Kalman prediction (our extension)
-//     report: detection          # box written per track: the scorer's (the last matched detection);
-//                                # state (needs constant_velocity): the Kalman posterior when
-//                                # matched, its prediction when lost (our extension, as AB3DMOT)
+//                                # constant_velocity: from a CV Kalman prediction (our extension).
+//                                # The kinematic scorer (and the LM on its prior) always runs
+//                                # constant velocity with kinematic.noise / kinematic.report, and
+//                                # its own tracker: block may not set motion or report
+//     report: detection          # box written per track: the last matched detection (a lost track:
+//                                # the prediction, with constant_velocity); state (needs
+//                                # constant_velocity): the Kalman posterior when matched, its
+//                                # prediction when lost (our extension, as AB3DMOT)
 //     yes_threshold: 0.42
 //     detection_threshold: 0.1   # detections below are ignored (score units of the detector)
 //     birth_threshold: 0.1       # unmatched detections at or above start tracks
@@ -52,13 +56,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "nova/track/track_motion.hpp"
+
 namespace nova {
 
 enum class AssignmentMethod { Hungarian, Greedy };
-enum class MotionModel {
-  None,              // Track::predicted = the last matched box (NOVA release)
-  ConstantVelocity,  // Track::predicted = CV Kalman prediction (kalman_box_filter.hpp)
-};
 enum class ReportedScore {
   Detection,  // the last matched detection's score
   Mean,       // mean score of the track's matched detections so far
@@ -114,8 +116,9 @@ struct TrackerConfig {
   TrackClassRule track_class = TrackClassRule::LastDetection;
   FeasibilityRule rule = FeasibilityRule::YesThresholdBefore;
   double distance_weight = 0.0;         // [1/m]
-  MotionModel motion = MotionModel::None;
-  bool report_state = false;            // report the CV Kalman state instead of the scorer's box
+  // The tracks' motion model (track_motion.hpp): `motion:` and `report:` here, or the kinematic
+  // scorer's noise and report when that scorer (or the LM on its prior) runs.
+  MotionConfig motion;
   bool warmup_output = false;
   OutputScore output_score = OutputScore::Frame;
   ClassTrackerConfig defaults;
@@ -143,7 +146,6 @@ std::string format_tracker_config(const TrackerConfig& config);
 
 const char* to_string(AssignmentMethod m);
 const char* to_string(FeasibilityRule r);
-const char* to_string(MotionModel m);
 const char* to_string(ReportedScore s);
 const char* to_string(HitCredit c);
 

@@ -79,6 +79,7 @@ nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
     // The LM refines the kinematic scorer, which keeps its own lifecycle; lm.tracker goes on top.
     kinematic = nova::make_kinematic_scorer(ctx);
     s.tracker = kinematic.tracker;
+    nova::reject_motion_keys(ctx.preset, "lm");  // the prior's affinities need its motion model
     nova::apply_scorer_tracker_section(ctx.preset, "lm", s.tracker);
   } else {
     s.tracker = nova::tracker_config_from_preset(ctx.preset, "lm");
