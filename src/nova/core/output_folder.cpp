@@ -34,20 +34,31 @@ void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
   }
 }
 
-// Carries every entry of `from` that the new set does not write into `to`: regular files as hard
+// Throws when `dir` (an existing output folder) holds something a commit could not carry over:
+// checked before anything is staged, so a long streaming run does not fail at its very end.
+void require_carriable(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto st = e.symlink_status();
+    if (fs::is_symlink(st) || fs::is_regular_file(st)) continue;
+    if (fs::is_directory(st)) require_carriable(e.path());
+    else throw Error(e.path().string() + ": not a file or folder (device, socket or pipe) inside the output folder");
+  }
+}
+
+// Carries every entry of `from` that the new set did not write into `to`: regular files as hard
 // links (a copy where the filesystem refuses links), symlinks as symlinks, folders recursively.
-void carry_over(const fs::path& from, const fs::path& to, const fs::path& rel, const std::set<fs::path>& written) {
+void carry_over(const fs::path& from, const fs::path& to, const fs::path& rel, const std::set<std::string>& written) {
   for (const auto& e : fs::directory_iterator(from)) {
     const fs::path r = rel / e.path().filename();
+    if (written.count(r.string())) continue;
     const fs::path dst = to / e.path().filename();
     const auto st = e.symlink_status();
     if (fs::is_symlink(st)) {
-      if (!written.count(r)) fs::copy_symlink(e.path(), dst);
+      fs::copy_symlink(e.path(), dst);
     } else if (fs::is_directory(st)) {
       fs::create_directories(dst);
       carry_over(e.path(), dst, r, written);
     } else if (fs::is_regular_file(st)) {
-      if (written.count(r)) continue;
       if (::link(e.path().c_str(), dst.c_str()) != 0) fs::copy_file(e.path(), dst);
     } else {
       throw Error(e.path().string() + ": not a file or folder (device, socket or pipe) inside the output folder");
@@ -55,64 +66,101 @@ void carry_over(const fs::path& from, const fs::path& to, const fs::path& rel, c
   }
 }
 
-}  // namespace
-
-void write_folder_atomic(const std::string& out_dir, const std::vector<std::pair<std::string, std::string>>& files) {
+// out_dir without a trailing '/', checked to be absent or a folder; `exists` says which.
+fs::path checked_output_folder(const std::string& out_dir, bool& exists) {
   fs::path out = fs::path(out_dir).lexically_normal();
   if (out.has_filename() == false) out = out.parent_path();  // "dir/" → "dir"
   const std::string name = out.filename().string();
   if (name.empty() || name == "." || name == "..") throw Error(out_dir + ": not usable as an output folder name");
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   std::error_code ec;
   const auto st = fs::symlink_status(out, ec);
-  const bool exists = !ec && fs::exists(st);
+  exists = !ec && fs::exists(st);
   if (exists && !fs::is_directory(st))
     throw Error(out_dir + ": exists and is not a folder" + (fs::is_symlink(st) ? " (a symbolic link)" : ""));
+  return out;
+}
 
-  std::set<fs::path> written;
-  for (const auto& [rel, text] : files) {
-    const fs::path r = fs::path(rel).lexically_normal();
-    if (r.empty() || r.is_absolute() || *r.begin() == "..")
-      throw Error(out_dir + ": output file name '" + rel + "' would leave the folder");
-    written.insert(r);
-  }
+}  // namespace
 
-  fs::create_directories(parent);
-  remove_stale_temporaries(parent, name);
-  const fs::path tmp = parent / (name + kTmpMarker + std::to_string(::getpid()));
+void require_relative_output_name(const std::string& out_dir, const std::string& rel) {
+  const fs::path r = fs::path(rel).lexically_normal();
+  if (r.empty() || r.is_absolute() || *r.begin() == "..")
+    throw Error(out_dir + ": output file name '" + rel + "' would leave the folder");
+}
+
+StagedOutputFolder::StagedOutputFolder(const std::string& out_dir) : out_dir_(out_dir) {
+  const fs::path out = checked_output_folder(out_dir, existed_);
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const std::string name = out.filename().string();
+  out_ = out.string();
   try {
-    fs::create_directories(tmp);
-    if (exists) carry_over(out, tmp, fs::path(), written);
-    for (const auto& [rel, text] : files) {
-      const fs::path p = tmp / fs::path(rel).lexically_normal();
-      fs::create_directories(p.parent_path());
-      std::ofstream o(p, std::ios::binary | std::ios::trunc);
-      o.write(text.data(), static_cast<std::streamsize>(text.size()));
-      o.flush();
-      if (!o) throw Error((out / rel).string() + ": write failed");
-    }
+    if (existed_) require_carriable(out);
+    fs::create_directories(parent);
+    remove_stale_temporaries(parent, name);
+    tmp_ = (parent / (name + kTmpMarker + std::to_string(::getpid()))).string();
+    fs::create_directories(tmp_);
   } catch (const fs::filesystem_error& e) {
-    fs::remove_all(tmp, ec);
+    std::error_code ec;
+    if (!tmp_.empty()) fs::remove_all(tmp_, ec);
     throw Error(out_dir + ": cannot prepare the output folder: " + e.code().message());
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
   }
-  if (!exists) {
-    if (std::rename(tmp.c_str(), out.c_str()) != 0) {
-      const std::string why = std::strerror(errno);
-      fs::remove_all(tmp, ec);
-      throw Error(out_dir + ": cannot move the finished output folder into place: " + why);
-    }
+}
+
+StagedOutputFolder::~StagedOutputFolder() {
+  if (committed_ || tmp_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(tmp_, ec);
+}
+
+std::string StagedOutputFolder::stage_path(const std::string& rel) {
+  require_relative_output_name(out_dir_, rel);
+  const fs::path r = fs::path(rel).lexically_normal();
+  const fs::path p = fs::path(tmp_) / r;
+  try {
+    fs::create_directories(p.parent_path());
+  } catch (const fs::filesystem_error& e) {
+    throw Error(out_dir_ + ": cannot prepare the output folder: " + e.code().message());
+  }
+  written_.insert(r.string());
+  return p.string();
+}
+
+void StagedOutputFolder::write_file(const std::string& rel, std::string_view content) {
+  const std::string p = stage_path(rel);
+  std::ofstream o(p, std::ios::binary | std::ios::trunc);
+  o.write(content.data(), static_cast<std::streamsize>(content.size()));
+  o.flush();
+  if (!o) throw Error((fs::path(out_) / rel).string() + ": write failed");
+}
+
+void StagedOutputFolder::commit() {
+  if (committed_) throw Error(out_dir_ + ": output folder committed twice");
+  std::error_code ec;
+  try {
+    if (existed_) carry_over(out_, tmp_, fs::path(), written_);
+  } catch (const fs::filesystem_error& e) {
+    throw Error(out_dir_ + ": cannot prepare the output folder: " + e.code().message());
+  }
+  if (!existed_) {
+    if (std::rename(tmp_.c_str(), out_.c_str()) != 0)
+      throw Error(out_dir_ + ": cannot move the finished output folder into place: " + std::strerror(errno));
+    committed_ = true;
     return;
   }
   // One atomic step: the old folder takes the temporary name, the new one takes out_dir.
-  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) != 0) {
-    const std::string why = std::strerror(errno);
-    fs::remove_all(tmp, ec);
-    throw Error(out_dir + ": cannot swap the finished output folder into place: " + why);
-  }
-  fs::remove_all(tmp, ec);  // now the previous folder
+  if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0)
+    throw Error(out_dir_ + ": cannot swap the finished output folder into place: " + std::strerror(errno));
+  committed_ = true;
+  fs::remove_all(tmp_, ec);  // now the previous folder
+}
+
+void write_folder_atomic(const std::string& out_dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  bool exists = false;
+  checked_output_folder(out_dir, exists);  // a bad target is reported before a bad name
+  for (const auto& [rel, text] : files) require_relative_output_name(out_dir, rel);
+  StagedOutputFolder folder(out_dir);
+  for (const auto& [rel, text] : files) folder.write_file(rel, text);
+  folder.commit();
 }
 
 }  // namespace nova
