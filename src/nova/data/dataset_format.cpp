@@ -10,6 +10,35 @@
 
 namespace nova {
 
+namespace {
+
+// Results kept until commit, then written by the format's write_results.
+class CollectingResultSink : public ResultSink {
+ public:
+  CollectingResultSink(DatasetFormat& format, std::string out_dir, std::string data_dir)
+      : format_(format), out_dir_(std::move(out_dir)), data_dir_(std::move(data_dir)) {}
+  void begin_sequence(const std::string& name) override { results_.push_back(SequenceResult{name, {}}); }
+  void add_frame(const std::vector<TrackedObject>& objects) override { results_.back().frames.push_back(objects); }
+  void end_sequence() override {}
+  void commit() override { format_.write_results(out_dir_, data_dir_, results_); }
+
+ private:
+  DatasetFormat& format_;
+  std::string out_dir_, data_dir_;
+  std::vector<SequenceResult> results_;
+};
+
+}  // namespace
+
+std::unique_ptr<SequenceSource> DatasetFormat::open(const std::string& dir, const DatasetPreset& preset,
+                                                    const DatasetReadOptions& options) {
+  return make_in_memory_source(read(dir, preset, options));
+}
+
+std::unique_ptr<ResultSink> DatasetFormat::result_sink(const std::string& out_dir, const std::string& data_dir) {
+  return std::make_unique<CollectingResultSink>(*this, out_dir, data_dir);
+}
+
 const std::map<std::string, DatasetFormatFactory>& dataset_formats() {
   // Explicit list rather than self-registration: static registrars in a static library are
   // dropped by the linker when nothing references their object file.

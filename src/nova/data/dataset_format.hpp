@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "nova/data/preset.hpp"
+#include "nova/data/result_sink.hpp"
+#include "nova/data/sequence_source.hpp"
 #include "nova/data/tracking_result.hpp"
 
 namespace nova {
@@ -25,10 +27,20 @@ class DatasetFormat {
   virtual std::string name() const = 0;
   virtual std::vector<Sequence> read(const std::string& dir, const DatasetPreset& preset,
                                      const DatasetReadOptions& options) = 0;
-  // Writes all results under out_dir. Implementations build every file in memory and write it
-  // atomically, so a failure never leaves a half-written result.
+  // Writes all results under out_dir. A failure never leaves a half-written result.
   virtual void write_results(const std::string& out_dir, const std::string& data_dir,
                              const std::vector<SequenceResult>& results) = 0;
+
+  // The dataset a sequence at a time (sequence_source.hpp), for commands whose memory must not
+  // grow with the data. By default read()'s sequences, handed out one by one; KITTI checks every
+  // file here (as read() would) and reads each sequence only when it is asked for.
+  virtual std::unique_ptr<SequenceSource> open(const std::string& dir, const DatasetPreset& preset,
+                                               const DatasetReadOptions& options);
+  // Results written as each sequence is tracked (result_sink.hpp); what commit() makes appear
+  // equals write_results over the same sequences, byte for byte. By default they are collected
+  // and handed to write_results at commit; KITTI stages each sequence's file as it ends. The
+  // format must outlive the sink.
+  virtual std::unique_ptr<ResultSink> result_sink(const std::string& out_dir, const std::string& data_dir);
 };
 
 using DatasetFormatFactory = std::function<std::unique_ptr<DatasetFormat>()>;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -91,102 +92,139 @@ std::vector<std::vector<GtObject>> read_kitti_labels(const std::string& path, co
   return gt;
 }
 
+std::optional<Detection> parse_kitti_detection(std::string_view line, const FieldContext& ctx, const KittiCalib& calib,
+                                               const ClassSplit& split) {
+  const auto f = split_fields(line, ",", false);
+  if (f.size() == 1 && f[0].empty()) return std::nullopt;
+  if (f.size() != 15) throw error_at(ctx.path, ctx.line, "expected 15 fields, got " + std::to_string(f.size()));
+  Detection d;
+  d.frame = parse_frame_index(f[0], ctx, "frame");
+  const long type = parse_int(f[1], ctx, "type");
+  switch (type) {
+    case 1: d.raw_label = "Pedestrian"; break;
+    case 2: d.raw_label = "Car"; break;
+    case 3: d.raw_label = "Cyclist"; break;
+    default: throw error_at(ctx.path, ctx.line, "field 'type': unknown class code " + std::to_string(type));
+  }
+  d.label = split.canonical(d.raw_label);
+  d.box2d = Box2D{parse_finite(f[2], ctx, "x1"), parse_finite(f[3], ctx, "y1"), parse_finite(f[4], ctx, "x2"),
+                  parse_finite(f[5], ctx, "y2")};
+  d.score = parse_finite(f[6], ctx, "score");
+  CameraBox c;
+  c.h = parse_finite(f[7], ctx, "h");
+  c.w = parse_finite(f[8], ctx, "w");
+  c.l = parse_finite(f[9], ctx, "l");
+  c.x = parse_finite(f[10], ctx, "x");
+  c.y = parse_finite(f[11], ctx, "y");
+  c.z = parse_finite(f[12], ctx, "z");
+  c.ry = parse_finite(f[13], ctx, "ry");
+  d.alpha = parse_finite(f[14], ctx, "alpha");
+  if (c.h <= 0 || c.w <= 0 || c.l <= 0) throw error_at(ctx.path, ctx.line, "field 'h/w/l': non-positive box size");
+  d.box = camera_to_lidar(c, calib);
+  return d;
+}
+
 void read_kitti_detections(const std::string& path, const KittiCalib& calib, const ClassSplit& split,
                            std::vector<Frame>& frames) {
   const auto lines = read_lines(path);
   for (size_t n = 0; n < lines.size(); ++n) {
-    const auto f = split_fields(lines[n], ",", false);
-    if (f.size() == 1 && f[0].empty()) continue;
-    const FieldContext ctx{path, static_cast<long>(n + 1)};
-    if (f.size() != 15) throw error_at(path, n + 1, "expected 15 fields, got " + std::to_string(f.size()));
-    Detection d;
-    d.frame = parse_frame_index(f[0], ctx, "frame");
-    const long type = parse_int(f[1], ctx, "type");
-    switch (type) {
-      case 1: d.raw_label = "Pedestrian"; break;
-      case 2: d.raw_label = "Car"; break;
-      case 3: d.raw_label = "Cyclist"; break;
-      default: throw error_at(path, n + 1, "field 'type': unknown class code " + std::to_string(type));
-    }
-    d.label = split.canonical(d.raw_label);
-    d.box2d = Box2D{parse_finite(f[2], ctx, "x1"), parse_finite(f[3], ctx, "y1"), parse_finite(f[4], ctx, "x2"),
-                    parse_finite(f[5], ctx, "y2")};
-    d.score = parse_finite(f[6], ctx, "score");
-    CameraBox c;
-    c.h = parse_finite(f[7], ctx, "h");
-    c.w = parse_finite(f[8], ctx, "w");
-    c.l = parse_finite(f[9], ctx, "l");
-    c.x = parse_finite(f[10], ctx, "x");
-    c.y = parse_finite(f[11], ctx, "y");
-    c.z = parse_finite(f[12], ctx, "z");
-    c.ry = parse_finite(f[13], ctx, "ry");
-    d.alpha = parse_finite(f[14], ctx, "alpha");
-    if (c.h <= 0 || c.w <= 0 || c.l <= 0) throw error_at(path, n + 1, "field 'h/w/l': non-positive box size");
-    d.box = camera_to_lidar(c, calib);
-    if (d.frame >= static_cast<int>(frames.size())) {
+    std::optional<Detection> d = parse_kitti_detection(lines[n], FieldContext{path, static_cast<long>(n + 1)}, calib, split);
+    if (!d) continue;
+    if (d->frame >= static_cast<int>(frames.size())) {
       const int old = static_cast<int>(frames.size());
-      frames.resize(d.frame + 1);
-      for (int i = old; i <= d.frame; ++i) frames[i].index = i;
+      frames.resize(d->frame + 1);
+      for (int i = old; i <= d->frame; ++i) frames[i].index = i;
     }
-    frames[d.frame].detections.push_back(std::move(d));
+    frames[d->frame].detections.push_back(std::move(*d));
   }
+}
+
+const std::vector<std::string>& kitti_detection_classes() {
+  static const std::vector<std::string> c = {"Car", "Pedestrian", "Cyclist"};
+  return c;
+}
+
+long kitti_seqmap_line(const std::string& seqmap_path, const std::string& name) {
+  const auto lines = read_lines(seqmap_path);
+  for (size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind(name, 0) == 0) return static_cast<long>(i + 1);
+  return 0;
+}
+
+KittiCalib read_kitti_sequence_calib(const std::string& root, const SeqmapEntry& e) {
+  const fs::path r(root);
+  const std::string calib_path = (r / "calib" / (e.name + ".txt")).string();
+  if (!fs::exists(calib_path)) {
+    const std::string seqmap_path = (r / "seqmap.txt").string();
+    throw error_at(seqmap_path, kitti_seqmap_line(seqmap_path, e.name), "sequence " + e.name + ": missing file " + calib_path);
+  }
+  return read_kitti_calib(calib_path);
+}
+
+std::vector<std::string> kitti_detection_files(const std::string& root, const SeqmapEntry& e, const std::string& detector) {
+  const fs::path r(root);
+  std::vector<std::string> out;
+  for (const std::string& cls : kitti_detection_classes()) {
+    const fs::path p = r / "detections" / detector / cls / (e.name + ".txt");
+    if (fs::exists(p)) out.push_back(p.string());
+  }
+  if (out.empty()) {
+    const std::string seqmap_path = (r / "seqmap.txt").string();
+    throw error_at(seqmap_path, kitti_seqmap_line(seqmap_path, e.name),
+                   "sequence " + e.name + ": no detection file under " + (r / "detections" / detector).string() +
+                       "/{Car,Pedestrian,Cyclist}/");
+  }
+  return out;
+}
+
+std::string kitti_label_file(const std::string& root, const SeqmapEntry& e, const KittiLoadOptions& opt) {
+  const fs::path r(root);
+  const fs::path label_path = r / "label_02" / (e.name + ".txt");
+  if (opt.load_labels && fs::exists(label_path)) return label_path.string();
+  if (opt.require_labels) {
+    const std::string seqmap_path = (r / "seqmap.txt").string();
+    throw error_at(seqmap_path, kitti_seqmap_line(seqmap_path, e.name), "sequence " + e.name + ": missing file " + label_path.string());
+  }
+  return "";
+}
+
+void warn_kitti_frames_past_seqmap(const SeqmapEntry& e, int frames) {
+  // Rows past the seqmap's frame count: kept (the devkit evaluates them too), but said.
+  if (frames > e.num_frames)
+    std::fprintf(stderr, "warning: %s: data has frames up to %d but seqmap says %d frames\n", e.name.c_str(), frames - 1,
+                 e.num_frames);
+}
+
+Sequence read_kitti_sequence(const std::string& root, const SeqmapEntry& e, const KittiCalib& calib, const ClassSplit& split,
+                             const KittiLoadOptions& opt, bool warn) {
+  Sequence seq;
+  seq.name = e.name;
+  seq.num_frames = e.num_frames;
+  seq.frames.resize(e.num_frames);
+  for (int i = 0; i < e.num_frames; ++i) seq.frames[i].index = i;
+  if (opt.load_detections)
+    for (const std::string& p : kitti_detection_files(root, e, opt.detector)) read_kitti_detections(p, calib, split, seq.frames);
+  if (const std::string label_path = kitti_label_file(root, e, opt); !label_path.empty()) {
+    seq.gt = read_kitti_labels(label_path, calib, split, e.num_frames);
+    seq.has_gt = true;
+  }
+  const int n = std::max<int>(seq.frames.size(), seq.gt.size());
+  if (warn) warn_kitti_frames_past_seqmap(e, n);
+  seq.frames.resize(n);
+  for (int i = 0; i < n; ++i) seq.frames[i].index = i;
+  if (seq.has_gt) seq.gt.resize(n);
+  return seq;
 }
 
 KittiDataset load_kitti_dataset(const std::string& root, const ClassSplit& split, const KittiLoadOptions& opt) {
   KittiDataset ds;
   ds.root = root;
-  const fs::path r(root);
-  if (!fs::is_directory(r)) throw Error(root + ": not a directory");
-  const std::string seqmap_path = (r / "seqmap.txt").string();
-  ds.seqmap = read_seqmap(seqmap_path);
-  const auto seqmap_lines = read_lines(seqmap_path);
-  auto seqmap_line = [&](const std::string& name) -> long {
-    for (size_t i = 0; i < seqmap_lines.size(); ++i)
-      if (seqmap_lines[i].rfind(name, 0) == 0) return static_cast<long>(i + 1);
-    return 0;
-  };
-  static const char* det_classes[] = {"Car", "Pedestrian", "Cyclist"};
+  if (!fs::is_directory(root)) throw Error(root + ": not a directory");
+  ds.seqmap = read_seqmap((fs::path(root) / "seqmap.txt").string());
   for (const auto& e : ds.seqmap) {
-    const std::string calib_path = (r / "calib" / (e.name + ".txt")).string();
-    if (!fs::exists(calib_path))
-      throw error_at(seqmap_path, seqmap_line(e.name), "sequence " + e.name + ": missing file " + calib_path);
-    const KittiCalib calib = read_kitti_calib(calib_path);
+    const KittiCalib calib = read_kitti_sequence_calib(root, e);
     ds.calib[e.name] = calib;
-    Sequence seq;
-    seq.name = e.name;
-    seq.num_frames = e.num_frames;
-    seq.frames.resize(e.num_frames);
-    for (int i = 0; i < e.num_frames; ++i) seq.frames[i].index = i;
-    if (opt.load_detections) {
-      bool any = false;
-      for (const char* cls : det_classes) {
-        const fs::path p = r / "detections" / opt.detector / cls / (e.name + ".txt");
-        if (!fs::exists(p)) continue;
-        any = true;
-        read_kitti_detections(p.string(), calib, split, seq.frames);
-      }
-      if (!any)
-        throw error_at(seqmap_path, seqmap_line(e.name),
-                       "sequence " + e.name + ": no detection file under " +
-                           (r / "detections" / opt.detector).string() + "/{Car,Pedestrian,Cyclist}/");
-    }
-    const fs::path label_path = r / "label_02" / (e.name + ".txt");
-    if (opt.load_labels && fs::exists(label_path)) {
-      seq.gt = read_kitti_labels(label_path.string(), calib, split, e.num_frames);
-      seq.has_gt = true;
-    } else if (opt.require_labels) {
-      throw error_at(seqmap_path, seqmap_line(e.name), "sequence " + e.name + ": missing file " + label_path.string());
-    }
-    const int n = std::max<int>(seq.frames.size(), seq.gt.size());
-    if (n > seq.num_frames) {
-      // Rows past the seqmap's frame count: keep them (the devkit evaluates them too) but say so.
-      std::fprintf(stderr, "warning: %s: data has frames up to %d but seqmap says %d frames\n", e.name.c_str(),
-                   n - 1, seq.num_frames);
-    }
-    seq.frames.resize(n);
-    for (int i = 0; i < n; ++i) seq.frames[i].index = i;
-    if (seq.has_gt) seq.gt.resize(n);
-    ds.sequences.push_back(std::move(seq));
+    ds.sequences.push_back(read_kitti_sequence(root, e, calib, split, opt, true));
   }
   return ds;
 }

@@ -5,9 +5,12 @@
 //   DIR/label_02/<seq>.txt                           ground truth (optional)
 //   DIR/detections/<detector>/{Car,Pedestrian,Cyclist}/<seq>.txt   detector output (CSV)
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "nova/core/parse.hpp"
 #include "nova/data/class_split.hpp"
 #include "nova/data/detection.hpp"
 #include "nova/data/kitti_calib.hpp"
@@ -34,6 +37,9 @@ std::vector<std::vector<GtObject>> read_kitti_labels(const std::string& path, co
 // type 1 = Pedestrian, 2 = Car, 3 = Cyclist. Appends to frames (sized num_frames).
 void read_kitti_detections(const std::string& path, const KittiCalib& calib, const ClassSplit& split,
                            std::vector<Frame>& frames);
+// One row of such a file (ctx names its file and line); nullopt for an empty line.
+std::optional<Detection> parse_kitti_detection(std::string_view line, const FieldContext& ctx, const KittiCalib& calib,
+                                               const ClassSplit& split);
 
 struct KittiDataset {
   std::string root;
@@ -51,6 +57,19 @@ struct KittiLoadOptions {
 
 KittiDataset load_kitti_dataset(const std::string& root, const ClassSplit& split,
                                 const KittiLoadOptions& options = {});
+
+// load_kitti_dataset one sequence at a time (kitti_sequence_source.hpp reads through these).
+// Errors about a sequence's files name ROOT/seqmap.txt and the sequence's line.
+KittiCalib read_kitti_sequence_calib(const std::string& root, const SeqmapEntry& entry);
+// The detection files of a sequence that exist, in the order Car, Pedestrian, Cyclist (at least one).
+std::vector<std::string> kitti_detection_files(const std::string& root, const SeqmapEntry& entry, const std::string& detector);
+// label_02/<seq>.txt when labels are to be read and it exists, else "" (an error when required).
+std::string kitti_label_file(const std::string& root, const SeqmapEntry& entry, const KittiLoadOptions& options);
+// The sequence as load_kitti_dataset holds it; `warn` prints the frames-past-the-seqmap warning.
+Sequence read_kitti_sequence(const std::string& root, const SeqmapEntry& entry, const KittiCalib& calib,
+                             const ClassSplit& split, const KittiLoadOptions& options, bool warn);
+// "warning: <seq>: data has frames up to N but seqmap says M frames" on stderr when frames > M.
+void warn_kitti_frames_past_seqmap(const SeqmapEntry& entry, int frames);
 
 // One output row of a tracker in KITTI tracking result format (camera frame).
 struct KittiResultRow {
