@@ -1,7 +1,9 @@
 // `nova track`: reads a dataset through the DatasetFormat seam, tracks every sequence with the
-// chosen PairScorer (scorer registry, nova/assoc/scorer_registry.hpp), writes the format's results.
+// chosen PairScorer (scorer registry, nova/assoc/scorer_registry.hpp), writes the format's results
+// — a sequence at a time: read, tracked frame by frame, written, freed (issue 14).
 #include <chrono>
 #include <cstdio>
+#include <numeric>
 
 #include "cli.hpp"
 #include "progress_line.hpp"
@@ -12,6 +14,9 @@
 #include "nova/core/parse.hpp"
 #include "nova/data/dataset_format.hpp"
 #include "nova/data/preset.hpp"
+#include "nova/data/track_mean_score_sink.hpp"
+#include "nova/track/gt_matching.hpp"
+#include "nova/track/track_mean_scores.hpp"
 #include "nova/track/tracker.hpp"
 
 namespace {
@@ -48,16 +53,26 @@ int run_track(int argc, char** argv) {
     fused->set_observer(pair_log.observer());
   }
 
-  // Read (and validate) all input before printing anything, so bad input gets one line of error.
+  // Check all input before printing anything, so bad input gets one line of error. The
+  // dataset is then read a sequence (KITTI: a frame) at a time and each sequence's results are
+  // staged as it ends, so memory stays flat in the size of the data (issue 14).
   nova::DatasetReadOptions ro;
   ro.detector = args.get("detector");
   ro.load_labels = setup.gt_tie.has_value();  // tracking needs detections only, the oracle GT too
   ro.require_labels = ro.load_labels;
   const auto t_read = std::chrono::steady_clock::now();
-  std::vector<nova::Sequence> sequences = format->read(args.get("data"), preset, ro);
-  if (args.has("sequences")) sequences = nova::select_sequences(std::move(sequences), nova::split_name_list(args.get("sequences"), "--sequences"), "--sequences");
-  if (setup.gt_tie) nova::tie_sequences_to_gt(sequences, *setup.gt_tie);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
+  const std::unique_ptr<nova::SequenceSource> source = format->open(args.get("data"), preset, ro);
+  std::vector<std::size_t> order(source->size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (args.has("sequences"))
+    order = nova::select_sequence_indices(*source, nova::split_name_list(args.get("sequences"), "--sequences"), "--sequences");
+  double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
+  // Staged next to --out before the run, so that a bad --out is reported before any tracking.
+  const std::unique_ptr<nova::ResultSink> sink = format->result_sink(args.get("out"), args.get("data"));
+  std::unique_ptr<nova::TrackMeanScoreSink> track_means;  // tracker.output_score: track_mean, as Tracker::run applies it
+  if (setup.tracker.output_score == nova::OutputScore::TrackMean)
+    track_means = std::make_unique<nova::TrackMeanScoreSink>(*sink, nova::kTrackMeanScoreStep);
+  nova::ResultSink& results = track_means ? *track_means : *sink;
 
   const bool quiet = args.get_flag("quiet");
   if (!quiet) {
@@ -73,28 +88,57 @@ int run_track(int argc, char** argv) {
   }
 
   nova::Tracker tracker(setup.tracker, *setup.scorer);
-  std::vector<nova::SequenceResult> results;
   double track_s = 0;
   long frames = 0, total_frames = 0;
-  for (const nova::Sequence& seq : sequences) total_frames += static_cast<long>(seq.frames.size());
+  for (std::size_t i : order) total_frames += source->num_frames(i);
   // A line per sequence where there are few (KITTI's 10 or 21); many scenes (nuScenes' 150) get
   // only the live progress line on a terminal, and logs only the summary.
-  const bool per_sequence_lines = !quiet && sequences.size() <= 24;
+  const bool per_sequence_lines = !quiet && order.size() <= 24;
   nova::cli::ProgressLine progress("nova track", total_frames, "frames", !quiet);
-  for (const nova::Sequence& seq : sequences) {
-    progress.update(frames, "sequence " + seq.name);
-    const auto t0 = std::chrono::steady_clock::now();
-    pair_log.begin_sequence(seq.name);
-    results.push_back(tracker.run(seq));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nova::Frame frame;
+  std::vector<int> alive;  // track ids
+  using clock = std::chrono::steady_clock;
+  for (std::size_t i : order) {
+    const std::string name = source->name(i);
+    progress.update(frames, "sequence " + name);
+    auto t0 = clock::now();
+    std::unique_ptr<nova::FrameReader> reader;
+    if (setup.gt_tie) {  // the oracle ties the detections of the whole sequence to its ground truth
+      std::vector<nova::Sequence> one;
+      one.push_back(source->read(i));
+      nova::tie_sequences_to_gt(one, *setup.gt_tie);
+      reader = nova::make_frame_reader(std::move(one.front()));
+    } else {
+      reader = source->frames(i);
+    }
+    pair_log.begin_sequence(name);
+    tracker.begin_sequence(name);
+    results.begin_sequence(name);
+    double s = 0;
+    long n = 0, reported = 0;
+    for (;;) {
+      const bool more = reader->next(frame);
+      const auto t1 = clock::now();
+      read_s += std::chrono::duration<double>(t1 - t0).count();
+      if (!more) break;
+      const std::vector<nova::TrackedObject>& objects = tracker.step(frame);
+      s += std::chrono::duration<double>(clock::now() - t1).count();
+      results.add_frame(objects);
+      reported += static_cast<long>(objects.size());
+      if (track_means) {  // tracks gone from the tracker have their final mean
+        alive.clear();
+        for (const nova::Track& t : tracker.tracks()) alive.push_back(t.id);
+        track_means->end_tracks_except(alive);
+      }
+      if (++n % 256 == 0) progress.update(frames + n, "sequence " + name);
+      t0 = clock::now();  // writing counts as neither reading nor tracking
+    }
+    results.end_sequence();
     track_s += s;
-    frames += static_cast<long>(seq.frames.size());
-    long reported = 0;
-    for (const auto& f : results.back().frames) reported += static_cast<long>(f.size());
+    frames += n;
     if (per_sequence_lines) {
       progress.finish();
-      std::fprintf(stderr, "  %s: %zu frames, %ld boxes reported, %.1f ms\n", seq.name.c_str(), seq.frames.size(),
-                   reported, s * 1e3);
+      std::fprintf(stderr, "  %s: %ld frames, %ld boxes reported, %.1f ms\n", name.c_str(), n, reported, s * 1e3);
     }
   }
   progress.finish();
@@ -106,12 +150,12 @@ int run_track(int argc, char** argv) {
     std::fprintf(stderr, "# %s\n", summary.c_str());
   if (const std::string changed = nova::changed_associations_line(args.get("scorer"), rs); !changed.empty() && !quiet)
     std::fprintf(stderr, "# %s\n", changed.c_str());
-  format->write_results(args.get("out"), args.get("data"), results);
+  results.commit();  // every sequence appears at once
   if (args.has("pair-log"))
     nova::write_file_atomic(args.get("pair-log"), nova::PairLog::header() + pair_log.rows());
   if (!quiet)
     std::fprintf(stderr, "# %zu sequences, %ld frames: read %.2f s, tracked %.3f s (%.0f frames/s); results in %s\n",
-               sequences.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());
+               order.size(), frames, read_s, track_s, track_s > 0 ? frames / track_s : 0.0, args.get("out").c_str());
   return 0;
 }
 
