@@ -23,23 +23,20 @@ struct Trajectory {
   int gt_track_id = 0;
 };
 
-struct TrajectoryCounts {
-  long ids = 0, frag = 0, mt = 0, pt = 0, ml = 0, ignored = 0;
-};
-
 // IDS, FRAG and MT/PT/ML of one trajectory, following the reference loop literally (including
 // that the first appearance always counts as tracked-or-not even when ignored). With `events`,
 // each IDS / FRAG is also recorded where it is counted.
-void count_trajectory(const Trajectory& t, TrajectoryCounts& c, std::vector<TrajectoryEvent>* events = nullptr) {
+// Counts go to the pass totals: ids, frag, n_mt, n_pt, n_ml, n_ignored_trajectories.
+void count_trajectory(const Trajectory& t, ClearMotRun& c, std::vector<TrajectoryEvent>* events = nullptr) {
   const auto& g = t.ids;
   const auto& ign = t.ignored;
   const size_t n = g.size();
   if (std::all_of(ign.begin(), ign.end(), [](char x) { return x != 0; })) {
-    ++c.ignored;
+    ++c.n_ignored_trajectories;
     return;
   }
   if (std::all_of(g.begin(), g.end(), [](int x) { return x == -1; })) {
-    ++c.ml;
+    ++c.n_ml;
     return;
   }
   auto record = [&](TrajectoryEventKind kind, size_t f, int previous) {
@@ -76,9 +73,9 @@ void count_trajectory(const Trajectory& t, TrajectoryCounts& c, std::vector<Traj
   long n_ign = 0;
   for (char x : ign) n_ign += x ? 1 : 0;
   const double ratio = static_cast<double>(tracked) / static_cast<double>(static_cast<long>(n) - n_ign);
-  if (ratio > 0.8) ++c.mt;
-  else if (ratio < 0.2) ++c.ml;
-  else ++c.pt;
+  if (ratio > 0.8) ++c.n_mt;
+  else if (ratio < 0.2) ++c.n_ml;
+  else ++c.n_pt;
 }
 
 // The outcome of every box of one frame, from the pass's own matching state (the same tests the
@@ -125,171 +122,154 @@ double python_float_sum(const std::vector<double>& values, ScoreSummation mode) 
   return sum;
 }
 
-ClearMotEvaluator::ClearMotEvaluator(std::vector<ClearMotSequence> sequences, ClearMotOptions options)
-    : seqs_(std::move(sequences)), opt_(options) {
-  matched_ever_.resize(seqs_.size());
-  for (size_t s = 0; s < seqs_.size(); ++s) {
-    matched_ever_[s].resize(seqs_[s].frames.size());
-    for (size_t f = 0; f < seqs_[s].frames.size(); ++f) {
-      const auto& fr = seqs_[s].frames[f];
-      if (fr.iou.size() != fr.gt.size() * fr.preds.size())
-        throw Error("clear-mot: sequence " + seqs_[s].name + " frame " + std::to_string(f) +
-                    ": IoU matrix size does not match gt × predictions");
-      matched_ever_[s][f].assign(fr.preds.size(), 0);
-    }
+ClearMotSequenceState::ClearMotSequenceState(ClearMotSequence sequence) : seq_(std::move(sequence)) {
+  matched_ever_.resize(seq_.frames.size());
+  for (size_t f = 0; f < seq_.frames.size(); ++f) {
+    const auto& fr = seq_.frames[f];
+    if (fr.iou.size() != fr.gt.size() * fr.preds.size())
+      throw Error("clear-mot: sequence " + seq_.name + " frame " + std::to_string(f) +
+                  ": IoU matrix size does not match gt × predictions");
+    matched_ever_[f].assign(fr.preds.size(), 0);
   }
-  slots_.resize(seqs_.size());
-  for (size_t s = 0; s < seqs_.size(); ++s) {
-    std::unordered_map<int, int> pred_slot, gt_slot;
-    auto slot = [](std::unordered_map<int, int>& m, int id) { return m.emplace(id, static_cast<int>(m.size())).first->second; };
-    Slots& sl = slots_[s];
-    for (const auto& fr : seqs_[s].frames) {
-      sl.pred.emplace_back();
-      for (const auto& p : fr.preds) sl.pred.back().push_back(slot(pred_slot, p.track_id));
-      sl.gt.emplace_back();
-      for (const auto& g : fr.gt) sl.gt.back().push_back(slot(gt_slot, g.track_id));
-    }
-    for (const auto& p : seqs_[s].unevaluated) sl.unevaluated.push_back(slot(pred_slot, p.track_id));
-    sl.n_pred = static_cast<int>(pred_slot.size());
-    sl.n_gt = static_cast<int>(gt_slot.size());
-  }
+  make_slots();
 }
 
-ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level, ClearMotMatchLog* log) {
-  ClearMotRun out;
-  if (log) {
-    log->threshold = threshold;
-    log->frames.assign(seqs_.size(), {});
-    log->events.assign(seqs_.size(), {});
+ClearMotSequenceState::ClearMotSequenceState(ClearMotSequence sequence, std::vector<std::vector<char>> matched_ever)
+    : seq_(std::move(sequence)), matched_ever_(std::move(matched_ever)) {
+  NOVA_ASSERT(matched_ever_.size() == seq_.frames.size());
+  make_slots();
+}
+
+void ClearMotSequenceState::make_slots() {
+  std::unordered_map<int, int> pred_slot, gt_slot;
+  auto slot = [](std::unordered_map<int, int>& m, int id) { return m.emplace(id, static_cast<int>(m.size())).first->second; };
+  for (const auto& fr : seq_.frames) {
+    slots_.pred.emplace_back();
+    for (const auto& p : fr.preds) slots_.pred.back().push_back(slot(pred_slot, p.track_id));
+    slots_.gt.emplace_back();
+    for (const auto& g : fr.gt) slots_.gt.back().push_back(slot(gt_slot, g.track_id));
   }
-  out.threshold = threshold;
-  out.recall_level = recall_level;
-  tp_scores_.clear();
-  const double max_match_cost = 1.0 - opt_.iou_threshold;
-  long far_frames = 0;
-  TrajectoryCounts tc;
+  for (const auto& p : seq_.unevaluated) slots_.unevaluated.push_back(slot(pred_slot, p.track_id));
+  slots_.n_pred = static_cast<int>(pred_slot.size());
+  slots_.n_gt = static_cast<int>(gt_slot.size());
+}
+
+void ClearMotSequenceState::run(double threshold, const ClearMotOptions& opt, ClearMotPassTotals& totals,
+                                std::vector<double>* tp_scores, std::vector<ClearMotFrameMatches>* frames_log,
+                                std::vector<TrajectoryEvent>* events_log) {
+  ClearMotRun& out = totals.run;
+  const double max_match_cost = 1.0 - opt.iou_threshold;
+  const bool log = frames_log != nullptr;
+  ClearMotSequence& seq = seq_;
+  const Slots& sl = slots_;
+  totals.far_frames += seq.far_frames;
+
+  // Track-mean scores, summed in file order like the reference (frames, then rows), and
+  // written back into every box so that the next pass averages the averages.
+  std::vector<std::vector<double>> acc(sl.n_pred);  // per pred slot: its boxes' scores in file order
+  for (size_t f = 0; f < seq.frames.size(); ++f)
+    for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) acc[sl.pred[f][k]].push_back(seq.frames[f].preds[k].score);
+  for (size_t k = 0; k < seq.unevaluated.size(); ++k) acc[sl.unevaluated[k]].push_back(seq.unevaluated[k].score);
+  std::vector<double> mean(sl.n_pred, 0.0);
+  for (int i = 0; i < sl.n_pred; ++i) mean[i] = python_float_sum(acc[i], opt.summation) / static_cast<double>(acc[i].size());
+  for (size_t f = 0; f < seq.frames.size(); ++f)
+    for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) seq.frames[f].preds[k].score = mean[sl.pred[f][k]];
+  for (size_t k = 0; k < seq.unevaluated.size(); ++k) seq.unevaluated[k].score = mean[sl.unevaluated[k]];
 
   std::vector<int> kept;
   std::vector<double> cost;
   std::vector<char> gt_matched;
   std::vector<int> gt_tracker;
-  std::vector<std::vector<double>> acc;  // per pred slot: its boxes' scores in file order
-  std::vector<double> mean;              // per pred slot
-  std::vector<Trajectory> trajectories;  // per GT slot
-  for (size_t s = 0; s < seqs_.size(); ++s) {
-    ClearMotSequence& seq = seqs_[s];
-    const Slots& sl = slots_[s];
-    far_frames += seq.far_frames;
+  std::vector<Trajectory> trajectories(sl.n_gt);  // per GT slot
+  if (log) frames_log->assign(seq.frames.size(), {});
+  for (size_t f = 0; f < seq.frames.size(); ++f) {
+    const ClearMotFrame& fr = seq.frames[f];
+    auto& matched_ever = matched_ever_[f];
+    kept.clear();
+    for (size_t k = 0; k < fr.preds.size(); ++k)
+      if (!(fr.preds[k].score < threshold)) kept.push_back(static_cast<int>(k));
+    const int n_g = static_cast<int>(fr.gt.size());
+    const int n_t = static_cast<int>(kept.size());
+    out.n_gt += n_g;
+    out.n_tr += n_t;
 
-    // Track-mean scores, summed in file order like the reference (frames, then rows), and
-    // written back into every box so that the next pass averages the averages.
-    acc.resize(sl.n_pred);
-    for (auto& v : acc) v.clear();
-    for (size_t f = 0; f < seq.frames.size(); ++f)
-      for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) acc[sl.pred[f][k]].push_back(seq.frames[f].preds[k].score);
-    for (size_t k = 0; k < seq.unevaluated.size(); ++k) acc[sl.unevaluated[k]].push_back(seq.unevaluated[k].score);
-    mean.assign(sl.n_pred, 0.0);
-    for (int i = 0; i < sl.n_pred; ++i)
-      mean[i] = python_float_sum(acc[i], opt_.summation) / static_cast<double>(acc[i].size());
-    for (size_t f = 0; f < seq.frames.size(); ++f)
-      for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) seq.frames[f].preds[k].score = mean[sl.pred[f][k]];
-    for (size_t k = 0; k < seq.unevaluated.size(); ++k) seq.unevaluated[k].score = mean[sl.unevaluated[k]];
-
-    trajectories.resize(sl.n_gt);
-    for (auto& t : trajectories) {
-      t.ids.clear();
-      t.ignored.clear();
-      t.frames.clear();
-    }
-    if (log) log->frames[s].resize(seq.frames.size());
-    for (size_t f = 0; f < seq.frames.size(); ++f) {
-      const ClearMotFrame& fr = seq.frames[f];
-      auto& matched_ever = matched_ever_[s][f];
-      kept.clear();
-      for (size_t k = 0; k < fr.preds.size(); ++k)
-        if (!(fr.preds[k].score < threshold)) kept.push_back(static_cast<int>(k));
-      const int n_g = static_cast<int>(fr.gt.size());
-      const int n_t = static_cast<int>(kept.size());
-      out.n_gt += n_g;
-      out.n_tr += n_t;
-
-      cost.assign(static_cast<size_t>(n_g) * n_t, kGatedCost);
-      for (int i = 0; i < n_g; ++i)
-        for (int k = 0; k < n_t; ++k) {
-          const double c = 1.0 - fr.iou[static_cast<size_t>(i) * fr.preds.size() + kept[k]];
-          if (c <= max_match_cost) cost[static_cast<size_t>(i) * n_t + k] = c;
-        }
-      const std::vector<int> col = min_cost_assignment(cost, n_g, n_t);
-
-      gt_matched.assign(n_g, 0);
-      gt_tracker.assign(n_g, -1);
-      long n_matched = 0, n_assoc = 0;
-      for (int i = 0; i < n_g; ++i) {
-        if (col[i] < 0) continue;
-        ++n_assoc;
-        const double c = cost[static_cast<size_t>(i) * n_t + col[i]];
-        if (c < kGatedCost) {
-          const int k = kept[col[i]];
-          gt_matched[i] = 1;
-          gt_tracker[i] = fr.preds[k].track_id;
-          matched_ever[k] = 1;
-          out.total_iou += 1.0 - c;
-          ++out.tp;
-          ++n_matched;
-          tp_scores_.push_back(fr.preds[k].score);
-        } else {
-          ++out.fn;  // gated assignment: a miss (taken back below when the GT is ignored)
-        }
-      }
-
-      long n_ignored_pred = 0;
+    cost.assign(static_cast<size_t>(n_g) * n_t, kGatedCost);
+    for (int i = 0; i < n_g; ++i)
       for (int k = 0; k < n_t; ++k) {
-        const int idx = kept[k];
-        if (fr.preds[idx].ignorable && !matched_ever[idx]) ++n_ignored_pred;
+        const double c = 1.0 - fr.iou[static_cast<size_t>(i) * fr.preds.size() + kept[k]];
+        if (c <= max_match_cost) cost[static_cast<size_t>(i) * n_t + k] = c;
       }
-      if (log) record_frame(fr, kept, col, gt_matched, matched_ever, log->frames[s][f]);
+    const std::vector<int> col = min_cost_assignment(cost, n_g, n_t);
 
-      long ignored_fn = 0, ignored_tp = 0;
-      for (int i = 0; i < n_g; ++i) {
-        const ClearMotGt& g = fr.gt[i];
-        Trajectory& t = trajectories[sl.gt[f][i]];
-        t.ids.push_back(gt_matched[i] ? gt_tracker[i] : -1);
-        t.ignored.push_back(g.ignored ? 1 : 0);
-        if (log) {
-          t.frames.push_back(static_cast<int>(f));
-          t.gt_track_id = g.track_id;
-        }
-        if (!g.ignored) continue;
-        if (gt_matched[i]) ++ignored_tp;
-        else ++ignored_fn;
+    gt_matched.assign(n_g, 0);
+    gt_tracker.assign(n_g, -1);
+    long n_matched = 0, n_assoc = 0;
+    for (int i = 0; i < n_g; ++i) {
+      if (col[i] < 0) continue;
+      ++n_assoc;
+      const double c = cost[static_cast<size_t>(i) * n_t + col[i]];
+      if (c < kGatedCost) {
+        const int k = kept[col[i]];
+        gt_matched[i] = 1;
+        gt_tracker[i] = fr.preds[k].track_id;
+        matched_ever[k] = 1;
+        out.total_iou += 1.0 - c;
+        ++out.tp;
+        ++n_matched;
+        if (tp_scores) tp_scores->push_back(fr.preds[k].score);
+      } else {
+        ++out.fn;  // gated assignment: a miss (taken back below when the GT is ignored)
       }
-      out.itp += ignored_tp;
-      out.n_gt -= ignored_fn + ignored_tp;
-      out.n_igt += ignored_fn + ignored_tp;
-      out.n_itr += n_ignored_pred;
-      out.fn += n_g - n_assoc - ignored_fn;
-      out.ifn += ignored_fn;
-      out.fp += n_t - n_matched - n_ignored_pred;
     }
-    out.n_gt_trajectories += sl.n_gt;
-    for (const auto& t : trajectories) count_trajectory(t, tc, log ? &log->events[s] : nullptr);
-    if (log)
-      std::stable_sort(log->events[s].begin(), log->events[s].end(), [](const TrajectoryEvent& a, const TrajectoryEvent& b) {
-        return a.frame != b.frame ? a.frame < b.frame : a.kind < b.kind;
-      });
-  }
 
-  out.ids = tc.ids;
-  out.frag = tc.frag;
-  out.n_mt = tc.mt;
-  out.n_pt = tc.pt;
-  out.n_ml = tc.ml;
-  out.n_ignored_trajectories = tc.ignored;
-  const long n_traj = out.n_gt_trajectories - tc.ignored;
+    long n_ignored_pred = 0;
+    for (int k = 0; k < n_t; ++k) {
+      const int idx = kept[k];
+      if (fr.preds[idx].ignorable && !matched_ever[idx]) ++n_ignored_pred;
+    }
+    if (log) record_frame(fr, kept, col, gt_matched, matched_ever, (*frames_log)[f]);
+
+    long ignored_fn = 0, ignored_tp = 0;
+    for (int i = 0; i < n_g; ++i) {
+      const ClearMotGt& g = fr.gt[i];
+      Trajectory& t = trajectories[sl.gt[f][i]];
+      t.ids.push_back(gt_matched[i] ? gt_tracker[i] : -1);
+      t.ignored.push_back(g.ignored ? 1 : 0);
+      if (log) {
+        t.frames.push_back(static_cast<int>(f));
+        t.gt_track_id = g.track_id;
+      }
+      if (!g.ignored) continue;
+      if (gt_matched[i]) ++ignored_tp;
+      else ++ignored_fn;
+    }
+    out.itp += ignored_tp;
+    out.n_gt -= ignored_fn + ignored_tp;
+    out.n_igt += ignored_fn + ignored_tp;
+    out.n_itr += n_ignored_pred;
+    out.fn += n_g - n_assoc - ignored_fn;
+    out.ifn += ignored_fn;
+    out.fp += n_t - n_matched - n_ignored_pred;
+  }
+  out.n_gt_trajectories += sl.n_gt;
+  if (events_log) events_log->clear();
+  for (const auto& t : trajectories) count_trajectory(t, out, events_log);
+  if (events_log)
+    std::stable_sort(events_log->begin(), events_log->end(), [](const TrajectoryEvent& a, const TrajectoryEvent& b) {
+      return a.frame != b.frame ? a.frame < b.frame : a.kind < b.kind;
+    });
+}
+
+ClearMotRun finish_clear_mot_pass(const ClearMotPassTotals& totals, double threshold, double recall_level) {
+  ClearMotRun out = totals.run;
+  out.threshold = threshold;
+  out.recall_level = recall_level;
+  const long far_frames = totals.far_frames;
+  const long n_traj = out.n_gt_trajectories - out.n_ignored_trajectories;
   if (n_traj > 0) {
-    out.mt = static_cast<double>(tc.mt) / static_cast<double>(n_traj);
-    out.pt = static_cast<double>(tc.pt) / static_cast<double>(n_traj);
-    out.ml = static_cast<double>(tc.ml) / static_cast<double>(n_traj);
+    out.mt = static_cast<double>(out.n_mt) / static_cast<double>(n_traj);
+    out.pt = static_cast<double>(out.n_pt) / static_cast<double>(n_traj);
+    out.ml = static_cast<double>(out.n_ml) / static_cast<double>(n_traj);
   }
   if (out.fp + out.tp == 0 || out.tp + out.fn == 0) {
     out.recall = out.precision = 0;
@@ -315,22 +295,54 @@ ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level, ClearM
   return out;
 }
 
+ClearMotEvaluator::ClearMotEvaluator(std::vector<ClearMotSequence> sequences, ClearMotOptions options) : opt_(options) {
+  seqs_.reserve(sequences.size());
+  for (auto& s : sequences) seqs_.emplace_back(std::move(s));
+}
+
+ClearMotRun ClearMotEvaluator::run(double threshold, double recall_level, ClearMotMatchLog* log) {
+  if (log) {
+    log->threshold = threshold;
+    log->frames.assign(seqs_.size(), {});
+    log->events.assign(seqs_.size(), {});
+  }
+  tp_scores_.clear();
+  ClearMotPassTotals totals;
+  for (size_t s = 0; s < seqs_.size(); ++s)
+    seqs_[s].run(threshold, opt_, totals, &tp_scores_, log ? &log->frames[s] : nullptr, log ? &log->events[s] : nullptr);
+  return finish_clear_mot_pass(totals, threshold, recall_level);
+}
+
 std::pair<std::vector<double>, std::vector<double>> sweep_thresholds(std::vector<double> scores, long num_gt,
                                                                      int num_levels) {
   std::sort(scores.begin(), scores.end(), std::greater<double>());
+  std::vector<std::pair<double, long>> runs;
+  for (double s : scores) {
+    if (!runs.empty() && runs.back().first == s) ++runs.back().second;
+    else runs.emplace_back(s, 1);
+  }
+  return sweep_thresholds_of_runs(runs, num_gt, num_levels);
+}
+
+std::pair<std::vector<double>, std::vector<double>> sweep_thresholds_of_runs(
+    const std::vector<std::pair<double, long>>& runs, long num_gt, int num_levels) {
   std::vector<double> thresholds, recalls;
   double current = 0;
-  const size_t n = scores.size();
+  size_t n = 0;
+  for (const auto& r : runs) n += static_cast<size_t>(r.second);
   const double step = 1.0 / static_cast<double>(num_levels);
-  for (size_t i = 0; i < n; ++i) {
-    const double l_recall = static_cast<double>(i + 1) / static_cast<double>(num_gt);
-    const double r_recall = i + 1 < n ? static_cast<double>(i + 2) / static_cast<double>(num_gt) : l_recall;
-    // Skip a score while the next one lies nearer the current recall level.
-    if ((r_recall - current) < (current - l_recall) && i + 1 < n) continue;
-    thresholds.push_back(scores[i]);
-    recalls.push_back(current);
-    current += step;
-  }
+  // Walks the scores sorted descending (scores[i] = the value of the run holding rank i).
+  size_t i = 0;
+  for (const auto& [score, count] : runs)
+    for (long c = 0; c < count; ++c, ++i) {
+      const double l_recall = static_cast<double>(i + 1) / static_cast<double>(num_gt);
+      const double r_recall = i + 1 < n ? static_cast<double>(i + 2) / static_cast<double>(num_gt) : l_recall;
+      // Skip a score while the next one lies nearer the current recall level.
+      if ((r_recall - current) < (current - l_recall) && i + 1 < n) continue;
+      thresholds.push_back(score);
+      recalls.push_back(current);
+      current += step;
+    }
   if (!thresholds.empty()) {  // the first sampled point stands for recall 0: dropped
     thresholds.erase(thresholds.begin());
     recalls.erase(recalls.begin());

@@ -66,6 +66,53 @@ struct ClearMotOptions {
 // Python's sum() of floats in the given mode (Compensated = CPython ≥ 3.12's algorithm).
 double python_float_sum(const std::vector<double>& values, ScoreSummation mode);
 
+// What one pass has summed over the sequences so far (counts, Σ IoU in sequence order), before
+// finish_clear_mot_pass turns it into rates.
+struct ClearMotPassTotals {
+  ClearMotRun run;      // counts only; threshold, recall level and ratios are set by finish
+  long far_frames = 0;  // Σ ClearMotSequence::far_frames
+};
+
+// One sequence as the evaluator carries it from pass to pass: its boxes (every pass rewrites the
+// scores to track means), the matched-ever flags of its predictions, and dense track slots (ids in
+// order of first appearance, made once, so that each of the ~40 passes indexes vectors instead of
+// hashing track ids). A pass over many sequences is run() on each in order, then
+// finish_clear_mot_pass; the passes of one sequence only ever depend on that sequence, which is
+// what lets ClearMotStream (clear_mot_stream.hpp) hold one at a time.
+class ClearMotSequenceState {
+ public:
+  // Throws nova::Error when a frame's IoU matrix is not gt × predictions.
+  explicit ClearMotSequenceState(ClearMotSequence sequence);
+
+  // This sequence's part of a pass at `threshold`, added to `totals`; the TP scores (track
+  // means) appended to `tp_scores`, and with `frames_log` / `events_log` every box's outcome and
+  // every IDS / FRAG of the pass (clear_mot_match_log.hpp), when given.
+  void run(double threshold, const ClearMotOptions& options, ClearMotPassTotals& totals,
+           std::vector<double>* tp_scores = nullptr, std::vector<ClearMotFrameMatches>* frames_log = nullptr,
+           std::vector<TrajectoryEvent>* events_log = nullptr);
+
+  const ClearMotSequence& sequence() const { return seq_; }
+  const std::vector<std::vector<char>>& matched_ever() const { return matched_ever_; }  // [frame][pred]
+  // The state as it stands (restored by ClearMotStream from its spill): boxes with their current
+  // scores and the matched-ever flags; the slots are rebuilt from the ids.
+  ClearMotSequenceState(ClearMotSequence sequence, std::vector<std::vector<char>> matched_ever);
+
+ private:
+  struct Slots {
+    std::vector<std::vector<int>> pred, gt;  // [frame][k] → slot
+    std::vector<int> unevaluated;            // [k] → pred slot
+    int n_pred = 0, n_gt = 0;
+  };
+  void make_slots();
+
+  ClearMotSequence seq_;
+  std::vector<std::vector<char>> matched_ever_;  // [frame][pred]
+  Slots slots_;
+};
+
+// The pass's rates (recall, precision, MOTA, sMOTA at `recall_level`, MOTP, …) from its totals.
+ClearMotRun finish_clear_mot_pass(const ClearMotPassTotals& totals, double threshold, double recall_level);
+
 class ClearMotEvaluator {
  public:
   ClearMotEvaluator(std::vector<ClearMotSequence> sequences, ClearMotOptions options = {});
@@ -84,18 +131,9 @@ class ClearMotEvaluator {
   const std::vector<double>& last_tp_scores() const { return tp_scores_; }
 
  private:
-  std::vector<ClearMotSequence> seqs_;
+  std::vector<ClearMotSequenceState> seqs_;
   ClearMotOptions opt_;
-  std::vector<std::vector<std::vector<char>>> matched_ever_;  // [seq][frame][pred]
   std::vector<double> tp_scores_;
-  // Dense track slots per sequence (ids in order of first appearance), made once, so that each of
-  // the ~40 passes indexes vectors instead of hashing track ids.
-  struct Slots {
-    std::vector<std::vector<int>> pred, gt;  // [frame][k] → slot
-    std::vector<int> unevaluated;            // [k] → pred slot
-    int n_pred = 0, n_gt = 0;
-  };
-  std::vector<Slots> slots_;
 };
 
 // The reference's threshold selection: TP scores sorted descending, the score nearest each
@@ -103,5 +141,9 @@ class ClearMotEvaluator {
 // Returns (thresholds, recall levels).
 std::pair<std::vector<double>, std::vector<double>> sweep_thresholds(std::vector<double> tp_scores, long num_gt,
                                                                      int num_levels = 40);
+// The same from the TP scores as (score, how many) runs in descending score order, so that a
+// streamed evaluation keeps one entry per distinct score rather than one per true positive.
+std::pair<std::vector<double>, std::vector<double>> sweep_thresholds_of_runs(
+    const std::vector<std::pair<double, long>>& descending_runs, long num_gt, int num_levels = 40);
 
 }  // namespace nova

@@ -17,6 +17,8 @@ namespace nova {
 
 std::vector<std::vector<HotaFrame>> clear_mot_hota_frames(const std::vector<ClearMotSequence>& sequences,
                                                           double iou_threshold);
+// The same for one sequence.
+std::vector<HotaFrame> clear_mot_hota_sequence(const ClearMotSequence& sequence, double iou_threshold);
 
 // One class's evaluation under an AB3DMOT-style protocol (KITTI, V2X-Seq-SPD).
 struct ClassEvaluation {

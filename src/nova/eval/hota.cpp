@@ -171,31 +171,34 @@ const std::vector<double>& hota_alphas() {
   return a;
 }
 
-HotaResult compute_hota(const std::vector<std::vector<HotaFrame>>& sequences) {
+HotaAccumulator::HotaAccumulator()
+    : tp_(kNumAlphas, 0), fn_(kNumAlphas, 0), fp_(kNumAlphas, 0), assa_(kNumAlphas, 0), assre_(kNumAlphas, 0),
+      asspr_(kNumAlphas, 0), loca_weighted_(kNumAlphas, 0) {}
+
+void HotaAccumulator::add(const std::vector<HotaFrame>& sequence) {
   // TrackEval's combine_sequences: counts summed, association scores and LocA weighted by TP.
-  HotaAccum sum;
-  std::vector<double> loca_weighted(kNumAlphas, 0.0);
-  for (size_t s = 0; s < sequences.size(); ++s) {
-    const HotaAccum r = eval_sequence(sequences[s], s);
-    for (int a = 0; a < kNumAlphas; ++a) {
-      sum.tp[a] += r.tp[a];
-      sum.fn[a] += r.fn[a];
-      sum.fp[a] += r.fp[a];
-      sum.assa[a] += r.assa[a] * r.tp[a];
-      sum.assre[a] += r.assre[a] * r.tp[a];
-      sum.asspr[a] += r.asspr[a] * r.tp[a];
-      loca_weighted[a] += r.loca[a] * r.tp[a];
-    }
+  const HotaAccum r = eval_sequence(sequence, sequences_++);
+  for (int a = 0; a < kNumAlphas; ++a) {
+    tp_[a] += r.tp[a];
+    fn_[a] += r.fn[a];
+    fp_[a] += r.fp[a];
+    assa_[a] += r.assa[a] * r.tp[a];
+    assre_[a] += r.assre[a] * r.tp[a];
+    asspr_[a] += r.asspr[a] * r.tp[a];
+    loca_weighted_[a] += r.loca[a] * r.tp[a];
   }
+}
+
+HotaResult HotaAccumulator::result() const {
   HotaResult out;
   std::vector<double> hota(kNumAlphas), deta(kNumAlphas), detre(kNumAlphas), detpr(kNumAlphas),
       assa(kNumAlphas), assre(kNumAlphas), asspr(kNumAlphas), loca(kNumAlphas);
   for (int a = 0; a < kNumAlphas; ++a) {
-    const double tp = sum.tp[a], fn = sum.fn[a], fp = sum.fp[a];
-    assa[a] = sum.assa[a] / std::max(1.0, tp);
-    assre[a] = sum.assre[a] / std::max(1.0, tp);
-    asspr[a] = sum.asspr[a] / std::max(1.0, tp);
-    loca[a] = std::max(1e-10, loca_weighted[a]) / std::max(1e-10, tp);
+    const double tp = tp_[a], fn = fn_[a], fp = fp_[a];
+    assa[a] = assa_[a] / std::max(1.0, tp);
+    assre[a] = assre_[a] / std::max(1.0, tp);
+    asspr[a] = asspr_[a] / std::max(1.0, tp);
+    loca[a] = std::max(1e-10, loca_weighted_[a]) / std::max(1e-10, tp);
     detre[a] = tp / std::max(1.0, tp + fn);
     detpr[a] = tp / std::max(1.0, tp + fp);
     deta[a] = tp / std::max(1.0, tp + fn + fp);
@@ -212,10 +215,16 @@ HotaResult compute_hota(const std::vector<std::vector<HotaFrame>>& sequences) {
   out.hota0 = hota[0];
   out.loca0 = loca[0];
   out.hota_per_alpha = hota;
-  out.tp_per_alpha = sum.tp;
-  out.fn_per_alpha = sum.fn;
-  out.fp_per_alpha = sum.fp;
+  out.tp_per_alpha = tp_;
+  out.fn_per_alpha = fn_;
+  out.fp_per_alpha = fp_;
   return out;
+}
+
+HotaResult compute_hota(const std::vector<std::vector<HotaFrame>>& sequences) {
+  HotaAccumulator acc;
+  for (const auto& s : sequences) acc.add(s);
+  return acc.result();
 }
 
 std::vector<int> linear_sum_assignment(const std::vector<double>& cost_in, int rows, int cols) {

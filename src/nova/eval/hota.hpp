@@ -11,6 +11,7 @@
 // Sequences are combined as TrackEval does: TP/FN/FP summed, AssA/AssRe/AssPr/LocA averaged
 // weighted by each sequence's TP count (per α), then DetA/HOTA recomputed from the sums.
 // Reported HOTA, DetA, … are means over the 19 α; HOTA(0)/LocA(0) are the values at α = 0.05.
+#include <cstddef>
 #include <vector>
 
 namespace nova {
@@ -38,6 +39,19 @@ const std::vector<double>& hota_alphas();
 // Throws nova::Error when a frame's similarity size is not n_gt × n_pred, a value lies outside
 // [0, 1] or is not finite, or an id is negative or repeated within a frame.
 HotaResult compute_hota(const std::vector<std::vector<HotaFrame>>& sequences);  // ids local to each sequence
+
+// compute_hota over sequences handed in one at a time (each is evaluated on its own and only its
+// per-α sums are kept, in order, as TrackEval combines them), for streamed evaluations.
+class HotaAccumulator {
+ public:
+  HotaAccumulator();
+  void add(const std::vector<HotaFrame>& sequence);  // errors as compute_hota's
+  HotaResult result() const;                          // equals compute_hota on every sequence added
+
+ private:
+  std::size_t sequences_ = 0;
+  std::vector<double> tp_, fn_, fp_, assa_, assre_, asspr_, loca_weighted_;  // per α
+};
 
 // Minimum-cost assignment on a dense row-major [rows × cols] cost matrix: every row (or every
 // column when cols < rows) is assigned. Returns, per row, the column or −1. Same algorithm

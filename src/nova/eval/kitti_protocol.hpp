@@ -9,12 +9,15 @@
 // RESULTS_DIR/<seq>.txt in KITTI tracking result format. A missing result file counts as a
 // sequence without predictions (the reference would refuse to evaluate the class) and is
 // reported in the notes.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "nova/data/class_split.hpp"
 #include "nova/data/kitti_dataset.hpp"
+#include "nova/eval/class_evaluation_stream.hpp"
 #include "nova/eval/clear_mot.hpp"
+#include "nova/eval/clear_mot_stream.hpp"
 #include "nova/eval/clear_mot_hota.hpp"
 #include "nova/eval/hota.hpp"
 #include "nova/eval/kitti_tracking_file.hpp"
@@ -73,9 +76,57 @@ std::vector<KittiClassEvaluation> evaluate_kitti(const KittiEvalData& data, cons
 std::vector<std::string> kitti_summation_notes(const KittiEvalData& data, const std::vector<KittiClassEvaluation>& evaluations,
                                                const KittiEvalOptions& options);
 
+// load_kitti_eval_data one sequence at a time (its read or missing result file noted in `notes`).
+void check_kitti_eval_folders(const std::string& gt_dir, const std::string& results_dir);
+KittiSequenceFiles read_kitti_eval_sequence(const std::string& gt_dir, const std::string& results_dir,
+                                            const SeqmapEntry& entry, std::vector<std::string>& notes);
+// kitti_class_sequences for one sequence.
+ClearMotSequence kitti_class_sequence(const KittiSequenceFiles& files, const std::string& cls,
+                                      const KittiEvalOptions& options);
+
+// What kitti_report reads of the data besides the evaluations.
+struct KittiReportInputs {
+  std::string gt_dir, results_dir;
+  std::size_t sequences = 0;                // in the seqmap
+  std::vector<std::string> sequence_names;  // for per-sequence rows (may be empty without them)
+  std::vector<std::string> notes;           // e.g. missing result files
+};
+KittiReportInputs kitti_report_inputs(const KittiEvalData& data);
+
+struct KittiStreamedEvaluation {
+  std::vector<KittiClassEvaluation> classes;  // evaluate_kitti's
+  std::vector<std::string> summation_notes;   // kitti_summation_notes'
+};
+
+// The KITTI evaluation a sequence at a time, for data of any size (issue 14): each sequence's two
+// files are read, turned into every class's CLEAR-MOT sequence, handed to that class's
+// ClassEvaluationStream (and to a ClearMotStream in the other summation, for the notes) and
+// freed. Equal, to the bit, to load_kitti_eval_data + evaluate_kitti + kitti_summation_notes
+// (per-sequence results keep only what the report shows: class_evaluation_stream.hpp). Of the
+// data it keeps what the report reads: folders, notes, the count, and names for per-sequence rows.
+class KittiEvalStream {
+ public:
+  // Throws as load_kitti_eval_data does on a missing folder or seqmap.
+  KittiEvalStream(const std::string& gt_dir, const std::string& results_dir, const KittiEvalOptions& options);
+  ~KittiEvalStream();
+  // Reads and checks every file, a sequence at a time: every input error comes from here.
+  void read_all();
+  // The recall sweeps and best-MOTA passes; once, after read_all().
+  KittiStreamedEvaluation finish();
+  const KittiReportInputs& report_inputs() const { return report_; }
+
+ private:
+  KittiEvalOptions opt_;
+  KittiReportInputs report_;
+  std::vector<std::unique_ptr<ClassEvaluationStream>> classes_;  // per kitti_eval_classes()
+  std::vector<std::unique_ptr<ClearMotStream>> other_summation_;
+};
+
 // Per-class rows (Car, Pedestrian, Cyclist), Base/Novel/All aggregates from `split`, the
 // per-sequence breakdown, curves and notes.
 EvalReport kitti_report(const KittiEvalData& data, const std::vector<KittiClassEvaluation>& evaluations,
+                        const ClassSplit& split, const KittiEvalOptions& options);
+EvalReport kitti_report(const KittiReportInputs& data, const std::vector<KittiClassEvaluation>& evaluations,
                         const ClassSplit& split, const KittiEvalOptions& options);
 
 }  // namespace nova
