@@ -70,17 +70,20 @@ int run_kitti(int argc, char** argv) {
   read_kitti_eval_section(preset, opt);
   if (args.has("iou")) opt.iou_threshold = args.get_double("iou");
   if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
-  opt.per_sequence = !args.get_flag("no-per-sequence");
+  // The per-sequence breakdown is only shown by report files: without one it is not computed.
+  opt.per_sequence = !args.get_flag("no-per-sequence") && (args.has("json") || args.has("markdown") || args.has("html"));
   opt.summation = summation_of(args.get("score-sum"));
-  // Read (and validate) every input first, so bad input gets exactly one line of error.
-  const nova::KittiEvalData data = nova::load_kitti_eval_data(args.get("gt"), args.get("results"));
+  // A sequence at a time (issue 14); every input is read and checked first, so bad input gets
+  // exactly one line of error.
+  nova::KittiEvalStream stream(args.get("gt"), args.get("results"), opt);
+  stream.read_all();
   std::fprintf(stderr, "nova eval: protocol kitti, gt %s, results %s, config %s, iou %g, min height %g px, "
                        "max truncation %d, max occlusion %d\n",
                args.get("gt").c_str(), args.get("results").c_str(), preset.path.c_str(), opt.iou_threshold,
                opt.min_height, opt.max_truncation, opt.max_occlusion);
-  const auto evs = nova::evaluate_kitti(data, opt);
-  nova::EvalReport rep = nova::kitti_report(data, evs, preset.split, opt);
-  for (auto& n : nova::kitti_summation_notes(data, evs, opt)) rep.notes.push_back(std::move(n));
+  nova::KittiStreamedEvaluation evs = stream.finish();
+  nova::EvalReport rep = nova::kitti_report(stream.report_inputs(), evs.classes, preset.split, opt);
+  for (auto& n : evs.summation_notes) rep.notes.push_back(std::move(n));
   emit_report(rep, args);
   return 0;
 }

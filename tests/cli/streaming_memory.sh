@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Memory flat in the size of the data (issue 14): peak RSS (/usr/bin/time -v) of `nova track` and
+# `nova eval` on N vs 4N simulated kitti_scale scenes, and of `nova track` on one simulated
+# sequence of 10^4 vs 4·10^4 frames, grows by less than 10 % (holding the whole set, as before,
+# track grew ~0.27 MB per scene and ~1.5 MB per 1000 frames, eval ~0.3 MB per scene).
+# Usage: streaming_memory.sh NOVA_BINARY SRC_DIR SHARED_DATA_DIR
+set -uo pipefail
+NOVA="$1"; SRC="$2"
+[ -x /usr/bin/time ] || { echo "skip: no /usr/bin/time"; exit 77; }
+T="$(mktemp -d "${TMPDIR:-/tmp}/nova-streaming.XXXXXX")"
+trap 'rm -rf "$T"' EXIT
+fail=0
+cd "$SRC"
+
+# rss CMD...: the smaller peak RSS [KB] of two runs (one run's page-cache noise is not growth).
+rss() {
+  local best=""
+  for _ in 1 2; do
+    /usr/bin/time -v "$@" > /dev/null 2> "$T/time.txt" || { echo "FAIL: $* exited non-zero"; tail -3 "$T/time.txt"; exit 1; }
+    local kb; kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$T/time.txt")
+    if [ -z "$best" ] || [ "$kb" -lt "$best" ]; then best=$kb; fi
+  done
+  echo "$best"
+}
+# flat NAME SMALL_KB LARGE_KB: LARGE within 10 % of SMALL.
+flat() {
+  local pct; pct=$(( ($3 - $2) * 100 / $2 ))
+  if [ $(( $3 * 10 )) -gt $(( $2 * 11 )) ]; then echo "FAIL $1: peak RSS $2 KB -> $3 KB (+$pct %)"; fail=1
+  else echo "ok   $1: peak RSS $2 KB -> $3 KB (+$pct %)"; fi
+}
+
+for n in 40 160; do
+  "$NOVA" simulate --preset configs/sim/kitti_scale.yaml --format kitti --seed 402 --scenes $n --out "$T/sim$n" --quiet || exit 1
+done
+for n in 40 160; do
+  track[$n]=$(rss "$NOVA" track --config configs/kitti.yaml --data "$T/sim$n" --detector sim_ov --scorer kinematic --out "$T/res$n" --quiet)
+  [ "$(ls "$T/res$n" | wc -l)" -eq $n ] || { echo "FAIL: track wrote $(ls "$T/res$n" | wc -l) of $n sequences"; fail=1; }
+  eval_kb[$n]=$(rss "$NOVA" eval --protocol kitti --config configs/kitti.yaml --gt "$T/sim$n" --results "$T/res$n")
+done
+flat "track, 40 -> 160 scenes" "${track[40]}" "${track[160]}"
+flat "eval, 40 -> 160 scenes" "${eval_kb[40]}" "${eval_kb[160]}"
+
+# One long sequence: the preset's scene count and length changed, nothing else.
+for f in 10000 40000; do
+  sed -e 's/^  scenes: .*/  scenes: 1/' -e "s/^  frames: .*/  frames: $f/" configs/sim/kitti_scale.yaml > "$T/long$f.yaml"
+  grep -q "^  frames: $f" "$T/long$f.yaml" || { echo "FAIL: could not set the frame count in $T/long$f.yaml"; exit 1; }
+  "$NOVA" simulate --preset "$T/long$f.yaml" --format kitti --seed 402 --out "$T/long$f" --quiet || exit 1
+  long[$f]=$(rss "$NOVA" track --config configs/kitti.yaml --data "$T/long$f" --detector sim_ov --scorer kinematic --out "$T/longres$f" --quiet)
+  rows=$(wc -l < "$T/longres$f/0000.txt")
+  [ "$(tail -1 "$T/longres$f/0000.txt" | awk '{print $1}')" -gt $(( f * 9 / 10 )) ] || { echo "FAIL: the $f-frame sequence's results end early ($rows rows)"; fail=1; }
+done
+flat "track, one sequence of 10^4 -> 4x10^4 frames" "${long[10000]}" "${long[40000]}"
+exit $fail
