@@ -26,6 +26,17 @@ struct Trajectory {
 // IDS, FRAG and MT/PT/ML of one trajectory, following the reference loop literally (including
 // that the first appearance always counts as tracked-or-not even when ignored). With `events`,
 // each IDS / FRAG is also recorded where it is counted.
+// The working buffers of ClearMotSequenceState::run.
+struct PassScratch {
+  std::vector<std::vector<double>> acc;  // per pred slot: its boxes' scores
+  std::vector<double> mean;              // per pred slot
+  std::vector<int> kept;
+  std::vector<double> cost;
+  std::vector<char> gt_matched;
+  std::vector<int> gt_tracker;
+  std::vector<Trajectory> trajectories;  // per GT slot
+};
+
 // Counts go to the pass totals: ids, frag, n_mt, n_pt, n_ml, n_ignored_trajectories.
 void count_trajectory(const Trajectory& t, ClearMotRun& c, std::vector<TrajectoryEvent>* events = nullptr) {
   const auto& g = t.ids;
@@ -164,23 +175,30 @@ void ClearMotSequenceState::run(double threshold, const ClearMotOptions& opt, Cl
   const Slots& sl = slots_;
   totals.far_frames += seq.far_frames;
 
+  // Buffers reused from call to call (a pass is one call per sequence, ~40 passes per class):
+  // their capacity follows the largest sequence, not the number of sequences.
+  thread_local PassScratch scratch;
+  auto& [acc, mean, kept, cost, gt_matched, gt_tracker, trajectories] = scratch;
+
   // Track-mean scores, summed in file order like the reference (frames, then rows), and
   // written back into every box so that the next pass averages the averages.
-  std::vector<std::vector<double>> acc(sl.n_pred);  // per pred slot: its boxes' scores in file order
+  acc.resize(sl.n_pred);  // per pred slot: its boxes' scores in file order
+  for (auto& v : acc) v.clear();
   for (size_t f = 0; f < seq.frames.size(); ++f)
     for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) acc[sl.pred[f][k]].push_back(seq.frames[f].preds[k].score);
   for (size_t k = 0; k < seq.unevaluated.size(); ++k) acc[sl.unevaluated[k]].push_back(seq.unevaluated[k].score);
-  std::vector<double> mean(sl.n_pred, 0.0);
+  mean.assign(sl.n_pred, 0.0);
   for (int i = 0; i < sl.n_pred; ++i) mean[i] = python_float_sum(acc[i], opt.summation) / static_cast<double>(acc[i].size());
   for (size_t f = 0; f < seq.frames.size(); ++f)
     for (size_t k = 0; k < seq.frames[f].preds.size(); ++k) seq.frames[f].preds[k].score = mean[sl.pred[f][k]];
   for (size_t k = 0; k < seq.unevaluated.size(); ++k) seq.unevaluated[k].score = mean[sl.unevaluated[k]];
 
-  std::vector<int> kept;
-  std::vector<double> cost;
-  std::vector<char> gt_matched;
-  std::vector<int> gt_tracker;
-  std::vector<Trajectory> trajectories(sl.n_gt);  // per GT slot
+  trajectories.resize(sl.n_gt);  // per GT slot
+  for (auto& t : trajectories) {
+    t.ids.clear();
+    t.ignored.clear();
+    t.frames.clear();
+  }
   if (log) frames_log->assign(seq.frames.size(), {});
   for (size_t f = 0; f < seq.frames.size(); ++f) {
     const ClearMotFrame& fr = seq.frames[f];
