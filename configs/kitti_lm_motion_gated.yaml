@@ -1,95 +1,17 @@
-# KITTI tracking preset with the LM's "motion-gated" association (ours): the LM alone decides inside
-# per-class constant-velocity distance gates (lm.tracker: below). configs/kitti.yaml has the
+# KITTI tracking with the LM's "motion-gated" association: the LM alone decides, the paper's cost
+# (1 − p_yes) + w·distance, but only for same-class pairs inside a per-class gate around each
+# track's constant-velocity prediction, with the kinematic lifecycle. configs/kitti.yaml has the
 # default LM setting (the LM vetoing the kinematic scorer), configs/kitti_nova_release.yaml the
-# faithful one. docs/design.md §1.1, §1.5. Classes follow the KITTI tracking benchmark;
-# the Base/Novel split is the NOVA paper's.
-dataset: kitti
-classes: [car, pedestrian, cyclist]
-aliases: {van: car, truck: car, tram: car, person_sitting: pedestrian}
-base: [car, cyclist]
-novel: [pedestrian]
+# faithful one. Everything not stated here is configs/kitti.yaml's (`extends:`, data/preset.hpp).
+extends: kitti.yaml
 
-# Tracker loop (docs/design.md §1.5), the NOVA release's KITTI settings. Keys: src/nova/track/tracker_config.hpp.
-tracker:
-  history: 3
-  class_gate: false          # the release matches across labels (hybrid prompting shows Unknown)
-  rule: yes_threshold        # cells with p_yes < yes_threshold are infeasible before Hungarian
-  yes_threshold: 0.42
-  distance_weight: 0.1       # [1/m]
-  detection_threshold: 0.1
-  birth_threshold: 0.1
-  gate: none
-  min_hits: 1
-  max_age: 3                 # [frames] removed once misses > 3 (the paper states 30)
-  motion: none               # or constant_velocity (ours); the kinematic scorer always runs its CV (kinematic:)
-  assignment: hungarian
-  emit_lost: true
-  lost_score: 0
-  classes:
-    pedestrian: {detection_threshold: 0.06}
-  output_score: track_mean   # as configs/kitti.yaml: each track's mean score, exact under re-averaging
-
-# Kinematic baseline (AB3DMOT, KITTI, PointRCNN). Keys: src/nova/assoc/kinematic_config.hpp.
-# AB3DMOT's max_age counts "time since update < max_age"; ours removes once misses > max_age, so
-# AB3DMOT's max_age 2 / 4 are 1 / 3 here. rule threshold_after = AB3DMOT's assign-then-threshold.
-kinematic:
-  distance_scale: 50         # [m]
-  default: {metric: giou_3d, threshold: -0.2}
-  classes:
-    car: {metric: giou_3d, threshold: -0.2}
-    pedestrian: {metric: giou_3d, threshold: -0.4}
-    cyclist: {metric: dist_3d, threshold: 2.0}
-  tracker:
-    class_gate: true         # one tracker per class, as AB3DMOT
-    rule: threshold_after
-    distance_weight: 0
-    detection_threshold: none  # PointRCNN scores are raw logits; AB3DMOT filters none
-    birth_threshold: none
-    gate: none
-    emit_lost: true            # AB3DMOT reports predicted boxes while time_since_update < max_age
-    lost_score: kept
-    warmup_output: true        # ... and every track while frame <= min_hits
-    # Per class as AB3DMOT (Car min_hits 3, max_age 2→1; Pedestrian 1, 4→3; Cyclist 3, 4→3;
-    # faithful copy: configs/kitti_ab3dmot.yaml) plus the changes below, each kept only where
-    # 2-fold cross-validation on the shared train split said so (folds, table, rejected ideas:
-    # docs/kinematic_tuning.md; sAMOTA, PointRCNN, 3D IoU 0.25; "A / B / all" = fold A, fold B, all):
-    # - car min_hits 3 → 2: a PointRCNN car seen twice is nearly always real; 0 IDS either way
-    #   (car +0.7 / +1.8 / +1.7).
-    # - pedestrian max_age 3 → 2: a constant-velocity guess of a ~0.6 m box two frames on rarely
-    #   keeps IoU 0.25 (ped +0.3 / +2.4 / +3.3).
-    # - hit_bonus (car, pedestrian 0.5 per hit up to 6; cyclist 1 per hit up to 10, on the running
-    #   mean score): the protocol ranks whole tracks by their mean reported score, so a score that
-    #   grows with a track's evidence ranks long true tracks above short false ones (on top of the
-    #   two above: car +2.0 / +1.3 / +0.3, ped −1.2 / +8.3 / +8.7; cyclist +4.9 / +8.2 (from 0) / +13.9).
-    # - cyclist emit_lost false: predicted boxes after a miss were mostly false positives
-    #   (cyc −1.2 / +35 / +0.6 on top of the above; fold B holds only 101 cyclist boxes).
-    # Faithful → this: Car 87.72 → 89.64, Pedestrian 57.16 → 69.20, Cyclist 53.00 → 67.45.
-    classes:
-      car: {min_hits: 2, max_age: 1, assignment: hungarian, score: detection, hit_bonus: 0.5, hit_cap: 6}
-      pedestrian: {min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5, hit_cap: 6}
-      cyclist: {min_hits: 3, max_age: 3, assignment: hungarian, emit_lost: false, score: mean, hit_bonus: 1.0,
-                hit_cap: 10}
-
-# Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
-# directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
-  model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
-  hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
-  geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
-  bf16: false                # fp32 reference; true = bf16 autocast (oneDNN)
-  threads: 1                 # torch threads (0 = all cores): the tiny model gains little from a 2nd thread,
-                             # and spinning OpenMP threads collapse (~1 frame/s) when the cores are shared
-  max_tokens_per_forward: 6144
-  max_candidates_per_row: 48
-  # "Motion-gated" association (ours, on top of the release's `tracker:` above; the faithful run is
-  # configs/kitti_nova_release.yaml, which leaves this block out). p_yes is scored only for
-  # same-class pairs within a per-class gate around the track's constant-velocity prediction, the
-  # cost keeps docs/design.md §1.5's form (1 - p_yes) + w·distance, and the lifecycle is the tuned
-  # kinematic one. Chosen on the train sequences only (docs/lm_tracking.md); 10-30x fewer pairs.
-  tracker:
+  bf16: false                # fp32, the reference precision
+  kinematic_prior: ~         # no kinematic prior: the LM alone decides (`~` removes the key)
+  tracker:                   # on top of the `tracker:` section of configs/kitti.yaml
     class_gate: true
-    yes_threshold: 0.05      # only clear "No"s are vetoed; the distance term ranks the rest
-    distance_weight: 0.3     # [1/m], to the CV prediction
+    yes_threshold: 0.05      # only clear "No"s are infeasible; the distance term ranks the rest
+    distance_weight: 0.3     # [1/m], to the constant-velocity prediction
     detection_threshold: none
     birth_threshold: none
     motion: constant_velocity
@@ -102,33 +24,3 @@ lm:
       pedestrian: {gate: 2, min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5,
                    hit_cap: 6}
       cyclist: {gate: 3, min_hits: 3, max_age: 3, emit_lost: false, score: mean, hit_bonus: 1.0, hit_cap: 10}
-
-# Training (docs/design.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
-# are the release's; scratch: is the bundled small model (models/nova-tiny-kitti), trained from
-# scratch on the shared train split with the dev sequences held out for validation.
-train:
-  seed: 0
-  source: detections         # PointRCNN boxes tied to GT by Hungarian on 3D IoU >= 0.25
-  match: {metric: iou_3d, iou: 0.25}
-  history_length: 3
-  ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1}
-  hard_k: 3
-  jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
-  hybrid_prompting: true     # pedestrian (Novel) trained as Unknown
-  geometry_frame: absolute   # the release; track_relative (ours) learns pairs far better but tracked no
-                             # better here (docs/lm_tracking.md)
-  train_sequences: ["0000", "0002", "0003", "0004", "0005", "0007", "0009"]
-  val_sequences: ["0011", "0017", "0020"]
-  val_samples: 2000
-  lora: {r: 16, alpha: 32, dropout: 0, lr_lm: 5.0e-5, lr_head: 2.0e-4, batch: 4, accumulation: 8, epochs: 8}
-  scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
-            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
-            max_samples_per_epoch: 7200}   # ~11 min on the shared 2-core machine
-
-# Evaluation, AB3DMOT's KITTI protocol (docs/design.md §1.6). Keys: apps/nova/eval_kitti.cpp;
-# `nova eval --iou` overrides iou_threshold.
-eval:
-  iou_threshold: 0.25        # 3D IoU a match needs, all classes
-  min_height_px: 25          # unmatched predictions with a 2D box this short or shorter are ignored
-  max_truncation: 0          # GT with larger truncation are ignored
-  max_occlusion: 2           # GT with larger occlusion are ignored

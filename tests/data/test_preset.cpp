@@ -38,3 +38,63 @@ TEST(Preset, ADirectoryOrAMissingFileIsNamed) {
   const std::string missing = (d.path / "nope.yaml").string();
   EXPECT_EQ(nova::testing::error_of([&] { load_preset(missing); }), missing + ": cannot open file (the preset)");
 }
+
+TEST(Preset, ExtendsMergesMappingsReplacesValuesAndRemovesNulls) {
+  nova::testing::ScratchDir d("preset_extends");
+  fs::create_directories(d.path / "sub");
+  d.write("parent.yaml", std::string(kMinimal) +
+                             "tracker: {max_age: 2, min_hits: 3, classes: {car: {gate: 2}}}\n"
+                             "lm: {threads: 1, kinematic_prior: {veto: 0.1}}\n");
+  const std::string child = d.write("sub/child.yaml",
+                                    "extends: ../parent.yaml\n"
+                                    "classes: [car, cyclist]\n"
+                                    "tracker: {max_age: 5, classes: {car: {min_hits: 1}}}\n"
+                                    "lm: {kinematic_prior: ~}\n");
+  const DatasetPreset p = load_preset(child);
+  EXPECT_EQ(p.path, child);
+  EXPECT_EQ(p.dataset, "kitti");                  // inherited
+  EXPECT_TRUE(p.split.is_known("cyclist"));       // a list is replaced, not appended
+  EXPECT_FALSE(p.split.is_known("pedestrian"));
+  const YAML::Node t = p.section("tracker");
+  EXPECT_EQ(t["max_age"].as<int>(), 5);           // the child's value
+  EXPECT_EQ(t["min_hits"].as<int>(), 3);          // the parent's, merged key by key
+  EXPECT_EQ(t["classes"]["car"]["gate"].as<int>(), 2);
+  EXPECT_EQ(t["classes"]["car"]["min_hits"].as<int>(), 1);
+  EXPECT_FALSE(p.section("lm")["kinematic_prior"]);  // `~` removes
+  EXPECT_EQ(p.section("lm")["threads"].as<int>(), 1);
+  EXPECT_FALSE(p.root["extends"]);
+  // The parent is read as it is on disk: loading it alone is unaffected by the child.
+  EXPECT_EQ(load_preset((d.path / "parent.yaml").string()).section("tracker")["max_age"].as<int>(), 2);
+}
+
+TEST(Preset, ExtendsErrorsNameTheChain) {
+  nova::testing::ScratchDir d("preset_extends_bad");
+  const std::string a = d.write("a.yaml", "extends: b.yaml\n");
+  const std::string b = d.write("b.yaml", "extends: a.yaml\n");
+  EXPECT_NE(nova::testing::error_of([&] { load_preset(a); }).find("a cycle"), std::string::npos);
+  const std::string orphan = d.write("orphan.yaml", "extends: none.yaml\n");
+  EXPECT_EQ(nova::testing::error_of([&] { load_preset(orphan); }),
+            orphan + ": extends: " + (d.path / "none.yaml").string() + ": cannot open file (the preset)");
+  const std::string list = d.write("list.yaml", "extends: [a.yaml]\n");
+  EXPECT_EQ(nova::testing::error_of([&] { load_preset(list); }), list + ": extends: expected the path of a preset");
+  // A typo in the child is still an unknown key of the merged preset.
+  d.write("ok.yaml", kMinimal);
+  const std::string typo = d.write("typo.yaml", "extends: ok.yaml\ntrackr: {}\n");
+  EXPECT_EQ(nova::testing::error_of([&] { load_preset(typo); }), typo + ": trackr: unknown key");
+}
+
+TEST(Preset, TheKittiVariantsExtendTheDefaultPreset) {
+  // configs/kitti_nova_release.yaml and kitti_lm_motion_gated.yaml state only what differs.
+  const std::string dir = std::string(NOVA_SOURCE_DIR) + "/configs/";
+  const DatasetPreset kitti = load_preset(dir + "kitti.yaml");
+  const DatasetPreset release = load_preset(dir + "kitti_nova_release.yaml");
+  const DatasetPreset gated = load_preset(dir + "kitti_lm_motion_gated.yaml");
+  EXPECT_EQ(release.split.classes(), kitti.split.classes());
+  EXPECT_EQ(YAML::Dump(release.section("kinematic")), YAML::Dump(kitti.section("kinematic")));
+  EXPECT_EQ(YAML::Dump(gated.section("train")), YAML::Dump(kitti.section("train")));
+  EXPECT_TRUE(kitti.section("lm")["kinematic_prior"]);
+  EXPECT_FALSE(release.section("lm")["kinematic_prior"]);
+  EXPECT_FALSE(gated.section("lm")["kinematic_prior"]);
+  EXPECT_EQ(gated.section("lm")["tracker"]["motion"].as<std::string>(), "constant_velocity");
+  EXPECT_EQ(release.section("lm")["model"].as<std::string>(), kitti.section("lm")["model"].as<std::string>());
+}

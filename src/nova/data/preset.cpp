@@ -1,5 +1,6 @@
 #include "nova/data/preset.hpp"
 
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -66,22 +67,79 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& path, cons
 }
 }  // namespace
 
-DatasetPreset load_preset(const std::string& path) {
-  DatasetPreset p;
-  p.path = path;
+namespace {
+
+YAML::Node read_preset_document(const std::string& path) {
   std::string text;
   try {
     text = read_text_file(path);  // names the path for a missing file or a directory
   } catch (const Error& e) {
     throw Error(std::string(e.what()) + " (the preset)");
   }
+  YAML::Node doc;
   try {
-    p.root = YAML::Load(text);
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw error_at(path, e.mark.line + 1, std::string("YAML: ") + e.msg);
   }
-  reject_duplicate_keys(p.root, path, "");
-  if (!p.root || !p.root.IsMap()) throw Error(path + ": preset must be a YAML mapping");
+  reject_duplicate_keys(doc, path, "");
+  if (!doc || !doc.IsMap()) throw Error(path + ": preset must be a YAML mapping");
+  return doc;
+}
+
+// `over` merged onto `target`: mappings key by key (recursively), anything else replaced; a key
+// whose value is null (`~`) is removed, so a child can drop a block its parent has.
+void merge_onto(YAML::Node target, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    const YAML::Node& mine = static_cast<const YAML::Node&>(target)[key];
+    if (kv.second.IsNull()) target.remove(key);
+    else if (kv.second.IsMap() && mine && mine.IsMap()) merge_onto(target[key], kv.second);
+    else target[key] = YAML::Clone(kv.second);
+  }
+}
+
+constexpr int kMaxExtendsDepth = 8;
+
+// One name per file, for cycle detection (the path itself where it cannot be resolved).
+std::string file_identity(const std::filesystem::path& p) {
+  std::error_code ec;
+  const std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal().string() : c.string();
+}
+
+// The preset document with its `extends:` chain resolved (the parent's path is relative to the
+// child's folder); `chain` holds the files being read, to report a cycle.
+YAML::Node resolve_preset_document(const std::string& path, std::vector<std::string>& chain) {
+  YAML::Node doc = read_preset_document(path);
+  const YAML::Node ext = doc["extends"];
+  if (!ext) return doc;
+  if (!ext.IsScalar() || ext.Scalar().empty()) throw Error(path + ": extends: expected the path of a preset");
+  const std::filesystem::path parent = (std::filesystem::path(path).parent_path() / ext.Scalar()).lexically_normal();
+  const std::string canonical = file_identity(parent);
+  for (const std::string& c : chain)
+    if (c == canonical) throw Error(path + ": extends: " + ext.Scalar() + " extends this preset again (a cycle)");
+  if (static_cast<int>(chain.size()) >= kMaxExtendsDepth)
+    throw Error(path + ": extends: more than " + std::to_string(kMaxExtendsDepth) + " presets deep");
+  chain.push_back(canonical);
+  YAML::Node merged;
+  try {
+    merged = YAML::Clone(resolve_preset_document(parent.string(), chain));
+  } catch (const Error& e) {
+    throw Error(path + ": extends: " + e.what());
+  }
+  doc.remove("extends");
+  merge_onto(merged, doc);
+  return merged;
+}
+
+}  // namespace
+
+DatasetPreset load_preset(const std::string& path) {
+  DatasetPreset p;
+  p.path = path;
+  std::vector<std::string> chain = {file_identity(path)};
+  p.root = resolve_preset_document(path, chain);
   check_known_keys(p.root, path, "",
                    {"dataset", "classes", "aliases", "base", "novel", "tracker", "kinematic", "lm", "eval", "sim",
                     "train", "detector", "oracle"});

@@ -2,6 +2,11 @@
 // Dataset presets (configs/<dataset>.yaml): class names, aliases, the Base/Novel split, and one
 // YAML section per module (tracker, kinematic, lm, eval, sim, train) that the module parses itself.
 // Unknown top-level keys are errors, so a typo never silently falls back to a default.
+//
+// A preset may state only what differs from another: `extends: kitti.yaml` (a path relative to
+// this preset's folder) reads that preset first and merges this one onto it — mappings key by key,
+// lists and values replaced, a key set to `~` removed. Chains are allowed (8 deep, no cycles); the
+// merged document is what every section parser sees, and errors name the extending file.
 #include <string>
 #include <vector>
 
