@@ -25,10 +25,8 @@ tracker:
   classes:
     pedestrian: {detection_threshold: 0.06}
   # Every row of a track carries the track's mean score, rounded to 1/64 (ours, for every scorer of
-  # this preset): the protocol ranks tracks by that mean, and the reference's repeated
-  # re-averaging of unrounded means drifts by ulps and drops tracks at their own threshold, which
-  # moved sAMOTA by up to 1.4 (car) and 4.6 (pedestrian) on the dev sequences between outputs
-  # that rank tracks the same (docs/lm_tracking.md). `frame` keeps the per-frame scores (online).
+  # this preset): the protocol ranks tracks by that mean, and rounding makes the reference's
+  # repeated re-averaging exact (track/track_mean_scores.hpp). `frame` keeps per-frame scores (online).
   output_score: track_mean
 
 # Kinematic baseline (AB3DMOT, KITTI, PointRCNN). Keys: src/nova/assoc/kinematic_config.hpp.
@@ -52,22 +50,13 @@ kinematic:
     lost_score: kept
     warmup_output: true        # ... and every track while frame <= min_hits
     # Per class as AB3DMOT (Car min_hits 3, max_age 2→1; Pedestrian 1, 4→3; Cyclist 3, 4→3;
-    # faithful copy: configs/kitti_ab3dmot.yaml) plus the changes below, each kept only where
-    # 2-fold cross-validation on the shared train split said so (folds, table, rejected ideas:
-    # docs/kinematic_tuning.md; sAMOTA, PointRCNN, 3D IoU 0.25; "A / B / all" = fold A, fold B, all):
-    # - car min_hits 3 → 2: a PointRCNN car seen twice is nearly always real; 0 IDS either way
-    #   (car +0.7 / +1.8 / +1.7).
-    # - pedestrian max_age 3 → 2: a constant-velocity guess of a ~0.6 m box two frames on rarely
-    #   keeps IoU 0.25 (ped +0.3 / +2.4 / +3.3).
-    # - hit_bonus (car, pedestrian 0.5 per hit up to 6; cyclist 1 per hit up to 10, on the running
-    #   mean score): the protocol ranks whole tracks by their mean reported score, so a score that
-    #   grows with a track's evidence ranks long true tracks above short false ones (on top of the
-    #   two above: car +2.0 / +1.3 / +0.3, ped −1.2 / +8.3 / +8.7; cyclist +4.9 / +8.2 (from 0) / +13.9).
-    # - cyclist emit_lost false: predicted boxes after a miss were mostly false positives
-    #   (cyc −1.2 / +35 / +0.6 on top of the above; fold B holds only 101 cyclist boxes).
-    # Faithful → this (all 10 shared sequences, per-frame scores): Car 87.72 → 89.64, Pedestrian
-    # 57.16 → 69.20, Cyclist 53.00 → 67.45; with this preset's track-mean output scores
-    # (tracker.output_score) this is Car 90.07, Pedestrian 71.95, Cyclist 67.45.
+    # faithful copy: configs/kitti_ab3dmot.yaml) with these changes (why, and what each measured:
+    # docs/kinematic_tuning.md):
+    # - car min_hits 2: a car seen twice is confirmed.
+    # - pedestrian max_age 2: a constant-velocity guess of a ~0.6 m box rarely holds 3 frames.
+    # - hit_bonus / hit_cap: the reported score grows with a track's hits, so that the protocol,
+    #   which ranks whole tracks by their mean score, ranks long tracks above short ones.
+    # - cyclist emit_lost false: no predicted boxes after a miss.
     classes:
       car: {min_hits: 2, max_age: 1, assignment: hungarian, score: detection, hit_bonus: 0.5, hit_cap: 6}
       pedestrian: {min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5, hit_cap: 6}
@@ -80,22 +69,19 @@ lm:
   model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
   hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
   geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
-  bf16: true                 # score on the decoder's bf16 copy (weights cast once, oneDNN): 165 vs 134..148
-                             # frames/s; out-of-fold metrics equal to fp32's (docs/crossval.md); false = fp32
-  threads: 1                 # torch threads (0 = all cores): the tiny model gains little from a 2nd thread,
-                             # and spinning OpenMP threads collapse (~1 frame/s) when the cores are shared
+  bf16: true                 # score on the decoder's bf16 copy (weights cast once, oneDNN); false = fp32
+  threads: 1                 # torch threads (0 = all cores); spinning OpenMP threads collapse when the
+                             # cores are shared, and the tiny model gains little from a 2nd thread
   max_tokens_per_forward: 6144
   max_candidates_per_row: 48
   # The LM on a kinematic prior (ours, on top of the release; assoc/prior_fused_scorer.hpp): the
-  # kinematic scorer above proposes, with its own motion model, thresholds and lifecycle; the LM
-  # is asked only about the pairs it accepts, and a clear "No" (p_yes < veto) makes a pair
-  # infeasible. weight > 0 would also let p_yes re-rank accepted pairs; 0 = veto only. Chosen on
-  # the train sequences only (docs/lm_tracking.md). Other LM settings: configs/kitti_nova_release.yaml
-  # (faithful: the LM alone, the release's tracker), configs/kitti_lm_motion_gated.yaml (the LM
-  # alone inside constant-velocity distance gates). veto_margin < 1 would veto only where the
-  # kinematic margin is small (boxes that barely overlap); 1 = everywhere, as chosen.
-  # suppress_vetoed: true would keep a vetoed detection from starting a track (no IDS from
-  # vetoes; not chosen: at veto 0.1 it falls off the car cliff on the train sequences).
+  # kinematic scorer above proposes, with its motion model, thresholds and lifecycle; the LM is
+  # asked only about the pairs it accepts, and a clear "No" (p_yes < veto) makes a pair
+  # infeasible. weight > 0 also lets p_yes re-rank accepted pairs (0 = veto only); veto_margin < 1
+  # vetoes only where the kinematic margin is small (1 = everywhere); suppress_vetoed keeps a
+  # vetoed detection from starting a track. How these were chosen: docs/lm_tracking.md. Other LM
+  # settings: configs/kitti_nova_release.yaml (faithful: the LM alone, the release's tracker),
+  # configs/kitti_lm_motion_gated.yaml (the LM alone inside constant-velocity distance gates).
   kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}
 
 # Training (docs/design.md §1.4). Keys: src/nova/train/train_config.hpp. Mining and the lora: block
@@ -110,15 +96,14 @@ train:
   hard_k: 3
   jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
   hybrid_prompting: true     # pedestrian (Novel) trained as Unknown
-  geometry_frame: absolute   # the release; track_relative (ours) learns pairs far better but tracked no
-                             # better here (docs/lm_tracking.md)
+  geometry_frame: absolute   # the release; track_relative (ours): boxes relative to the track's last one
   train_sequences: ["0000", "0002", "0003", "0004", "0005", "0007", "0009"]
   val_sequences: ["0011", "0017", "0020"]
   val_samples: 2000
   lora: {r: 16, alpha: 32, dropout: 0, lr_lm: 5.0e-5, lr_head: 2.0e-4, batch: 4, accumulation: 8, epochs: 8}
   scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
             vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
-            max_samples_per_epoch: 7200}   # ~11 min on the shared 2-core machine
+            max_samples_per_epoch: 7200}
 
 # Evaluation, AB3DMOT's KITTI protocol (docs/design.md §1.6). Keys: apps/nova/eval_kitti.cpp;
 # `nova eval --iou` overrides iou_threshold.

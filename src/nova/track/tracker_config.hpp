@@ -143,6 +143,9 @@ TrackerConfig parse_tracker_config(const YAML::Node& node, const std::string& pa
 
 // Multi-line, YAML-like description of the effective settings (printed at the start of a run).
 std::string format_tracker_config(const TrackerConfig& config);
+// The section's keys as a Markdown table (key, values, default, what it does), from the same key
+// table that parses them (`nova config keys`, docs/config_reference.md).
+std::string tracker_config_reference();
 
 const char* to_string(AssignmentMethod m);
 const char* to_string(FeasibilityRule r);

@@ -5,47 +5,58 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/config_keys.hpp"
 
 namespace nova {
 
 namespace {
 
-model::GeometryMode parse_geometry(const std::string& v, const std::string& where) {
-  if (v == "box") return model::GeometryMode::BoxToken;
-  if (v == "text") return model::GeometryMode::Text;
-  throw Error(where + ": expected box or text, got '" + v + "'");
+using L = LmConfig;
+using F = PriorFusion;
+
+// The keys of `lm:` (besides kinematic_prior and tracker). Table order is the dump's order. The
+// command line's `--scorer-opt key=value` reads the same table.
+const ConfigKeys<L>& lm_keys() {
+  static const ConfigKeys<L> keys = {
+      string_key<L>("model", [](L& c) -> std::string& { return c.model_dir; }, "directory", "none",
+                    "model directory (config.json, model.safetensors, tokenizer.json, geo_components.safetensors), "
+                    "relative to the preset's folder's parent; `nova track --model` overrides"),
+      string_key<L>("adapter", [](L& c) -> std::string& { return c.adapter_dir; }, "directory", "none",
+                    "optional PEFT LoRA adapter; `--adapter` overrides"),
+      bool_key<L>("hybrid", [](L& c) -> bool& { return c.scorer.prompt.hybrid; },
+                  "hybrid prompting: Novel and unlisted labels shown as Unknown"),
+      enum_key<L, model::GeometryMode>("geometry", [](L& c) -> model::GeometryMode& { return c.scorer.prompt.geometry; },
+                                       {{"box", model::GeometryMode::BoxToken}, {"text", model::GeometryMode::Text}},
+                                       "boxes as <box> embeddings of the Geometry Encoder (the method), or numbers in the text"),
+      bool_key<L>("bf16", [](L& c) -> bool& { return c.scorer.bf16; },
+                  "score on a bf16 copy of the decoder (weights cast once); false = the fp32 reference"),
+      int_key<L>("threads", [](L& c) -> int& { return c.scorer.threads; }, 0, "torch intra-op threads, 0 = all cores"),
+      int_key<L>("max_tokens_per_forward", [](L& c) -> int& { return c.scorer.max_tokens_per_forward; }, 64,
+                 "fast-path batch budget (rows × padded row length) [tokens]"),
+      int_key<L>("max_candidates_per_row", [](L& c) -> int& { return c.scorer.max_candidates_per_row; }, 1,
+                 "candidates of one track sharing one history row"),
+  };
+  return keys;
 }
 
-bool parse_bool(const std::string& v, const std::string& where) {
-  if (v == "1" || v == "true" || v == "yes" || v == "on") return true;
-  if (v == "0" || v == "false" || v == "no" || v == "off") return false;
-  throw Error(where + ": expected true or false, got '" + v + "'");
+// lm.kinematic_prior: {...} (assoc/prior_fused_scorer.hpp).
+const ConfigKeys<F>& prior_keys() {
+  static const ConfigKeys<F> keys = {
+      number_key<F>("weight", [](F& f) -> double& { return f.weight; }, 0, kNoMax,
+                    "share of the kinematic margin taken off per unit of (1 − p_yes); 0 = veto only"),
+      number_key<F>("veto", [](F& f) -> double& { return f.veto; }, 0, 1, "p_yes below this makes an accepted pair infeasible"),
+      number_key<F>("veto_margin", [](F& f) -> double& { return f.veto_margin; }, 0, 1,
+                    "the veto applies only where the kinematic margin is <= this; 1 = everywhere"),
+      bool_key<F>("suppress_vetoed", [](F& f) -> bool& { return f.suppress_vetoed; },
+                  "a vetoed detection left unmatched starts no track"),
+  };
+  return keys;
 }
 
-std::string format_number(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
-int parse_count(const std::string& v, const std::string& where) {
-  try {
-    size_t n = 0;
-    const int x = std::stoi(v, &n);
-    if (n == v.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw Error(where + ": expected an integer, got '" + v + "'");
-}
-
-double parse_number(const std::string& v, const std::string& where) {
-  try {
-    size_t n = 0;
-    const double x = std::stod(v, &n);
-    if (n == v.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw Error(where + ": expected a number, got '" + v.substr(0, 80) + "'");
+std::string format_prior(const PriorFusion& f) {
+  std::string s;
+  for (const auto& k : prior_keys().keys()) s += (s.empty() ? "" : ", ") + k.name + ": " + *k.write(f);
+  return "{" + s + "}";
 }
 
 }  // namespace
@@ -54,29 +65,16 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   LmConfig c;
   const YAML::Node n = preset.section("lm");
   const std::string& path = preset.path;
-  check_known_keys(n, path, "lm",
-                   {"model", "adapter", "hybrid", "geometry", "bf16", "threads", "max_tokens_per_forward",
-                    "max_candidates_per_row", "kinematic_prior", "tracker"});
-  std::string geometry = "box";
-  read_optional(n, "model", c.model_dir, path, "lm");
-  read_optional(n, "adapter", c.adapter_dir, path, "lm");
-  read_optional(n, "hybrid", c.scorer.prompt.hybrid, path, "lm");
-  read_optional(n, "geometry", geometry, path, "lm");
-  read_optional(n, "bf16", c.scorer.bf16, path, "lm");
-  read_optional(n, "threads", c.scorer.threads, path, "lm");
-  read_optional(n, "max_tokens_per_forward", c.scorer.max_tokens_per_forward, path, "lm");
-  read_optional(n, "max_candidates_per_row", c.scorer.max_candidates_per_row, path, "lm");
-  c.scorer.prompt.geometry = parse_geometry(geometry, path + ": lm.geometry");
+  std::vector<std::string> allowed = lm_keys().names();
+  allowed.insert(allowed.end(), {"kinematic_prior", "tracker"});
+  check_known_keys(n, path, "lm", allowed);
+  if (n) lm_keys().apply(n, path, "lm", c);
   if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
     const std::string where = "lm.kinematic_prior";
     if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin, suppress_vetoed}");
-    check_known_keys(kp, path, where, {"weight", "veto", "veto_margin", "suppress_vetoed"});
+    check_known_keys(kp, path, where, prior_keys().names());
     PriorFusion f;
-    read_optional(kp, "weight", f.weight, path, where);
-    read_optional(kp, "veto", f.veto, path, where);
-    read_optional(kp, "veto_margin", f.veto_margin, path, where);
-    read_optional(kp, "suppress_vetoed", f.suppress_vetoed, path, where);
-    if (const std::string e = prior_fusion_error(f); !e.empty()) throw Error(path + ": " + where + "." + e);
+    prior_keys().apply(kp, path, where, f);
     c.kinematic_prior = f;
   }
   // A relative model path in a preset is relative to the repository root the preset lives in
@@ -87,49 +85,36 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   };
   anchor(c.model_dir);
   anchor(c.adapter_dir);
+  // `--scorer-opt key=value`: the same keys, read by the same table (a value is a YAML scalar).
   for (const auto& [k, v] : overrides) {
-    const std::string where = "--scorer-opt " + k;
-    if (k == "model") c.model_dir = v;
-    else if (k == "adapter") c.adapter_dir = v;
-    else if (k == "bf16") c.scorer.bf16 = parse_bool(v, where);
-    else if (k == "hybrid") c.scorer.prompt.hybrid = parse_bool(v, where);
-    else if (k == "geometry") c.scorer.prompt.geometry = parse_geometry(v, where);
-    else if (k == "threads") c.scorer.threads = parse_count(v, where);
-    else if (k == "max_tokens_per_forward") c.scorer.max_tokens_per_forward = parse_count(v, where);
-    else if (k == "max_candidates_per_row") c.scorer.max_candidates_per_row = parse_count(v, where);
-    else if ((k == "veto" || k == "weight" || k == "veto_margin") && c.kinematic_prior) {
-      // The prior-fusion settings (lm.kinematic_prior), for grids without editing the preset.
-      const double x = parse_number(v, where);
-      (k == "veto" ? c.kinematic_prior->veto : k == "weight" ? c.kinematic_prior->weight : c.kinematic_prior->veto_margin) = x;
-      if (const std::string e = prior_fusion_error(*c.kinematic_prior); !e.empty()) throw Error(where + ": " + e);
+    const YAML::Node value(v);
+    if (lm_keys().has(k)) {
+      YAML::Node m;
+      m[k] = value;
+      lm_keys().apply(m, "--scorer-opt", "", c);
+    } else if (prior_keys().has(k) && c.kinematic_prior) {  // grids without editing the preset
+      YAML::Node m;
+      m[k] = value;
+      prior_keys().apply(m, "--scorer-opt", "", *c.kinematic_prior);
+    } else {
+      throw Error("--scorer-opt " + k + ": unknown lm scorer option");
     }
-    else throw Error(where + ": unknown lm scorer option");
   }
-  if (c.scorer.max_tokens_per_forward < 64) throw Error(path + ": lm.max_tokens_per_forward: must be >= 64");
-  if (c.scorer.max_candidates_per_row < 1) throw Error(path + ": lm.max_candidates_per_row: must be >= 1");
   if (c.model_dir.empty()) throw Error(path + ": lm.model: no model directory (give --model DIR)");
   return c;
 }
 
+std::string lm_config_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + lm_keys().reference_rows() +
+         "| `kinematic_prior` | mapping \\| none | (none) | the LM refines the kinematic scorer on the pairs it accepts "
+         "(assoc/prior_fused_scorer.hpp); none = the LM alone (the release) |\n" +
+         prior_keys().reference_rows("kinematic_prior.") +
+         "| `tracker` | tracker keys | (none) | overrides of the `tracker:` section for this scorer |\n";
+}
+
 std::string format_lm_config(const LmConfig& c) {
-  std::string s = "lm:\n";
-  s += "  model: " + c.model_dir + "\n";
-  s += "  adapter: " + (c.adapter_dir.empty() ? std::string("none") : c.adapter_dir) + "\n";
-  s += std::string("  hybrid: ") + (c.scorer.prompt.hybrid ? "true" : "false") + "\n";
-  s += std::string("  geometry: ") + (c.scorer.prompt.geometry == model::GeometryMode::BoxToken ? "box" : "text") + "\n";
-  s += "  history: " + std::to_string(c.scorer.prompt.history_length) + "\n";
-  s += std::string("  bf16: ") + (c.scorer.bf16 ? "true" : "false") + "\n";
-  s += "  threads: " + std::to_string(c.scorer.threads) + "\n";
-  s += "  max_tokens_per_forward: " + std::to_string(c.scorer.max_tokens_per_forward) + "\n";
-  s += "  max_candidates_per_row: " + std::to_string(c.scorer.max_candidates_per_row) + "\n";
-  if (c.kinematic_prior)
-    s += "  kinematic_prior: {weight: " + format_number(c.kinematic_prior->weight) +
-         ", veto: " + format_number(c.kinematic_prior->veto) +
-         ", veto_margin: " + format_number(c.kinematic_prior->veto_margin) +
-         ", suppress_vetoed: " + (c.kinematic_prior->suppress_vetoed ? "true" : "false") + "}\n";
-  else
-    s += "  kinematic_prior: none\n";
-  return s;
+  return "lm:\n" + lm_keys().write(c, "  ") + "  history: " + std::to_string(c.scorer.prompt.history_length) +
+         "\n  kinematic_prior: " + (c.kinematic_prior ? format_prior(*c.kinematic_prior) : std::string("none")) + "\n";
 }
 
 }  // namespace nova

@@ -43,5 +43,7 @@ struct LmConfig {
 
 LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string, std::string>& overrides);
 std::string format_lm_config(const LmConfig& c);
+// The section's keys as a Markdown table, from the key table that parses them (`nova config keys`).
+std::string lm_config_reference();
 
 }  // namespace nova
