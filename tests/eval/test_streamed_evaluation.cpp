@@ -4,10 +4,14 @@
 // evaluate_class_sequences, and KittiEvalStream's report against the whole-set report's JSON.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "nova/eval/class_evaluation_stream.hpp"
 #include "nova/eval/clear_mot_stream.hpp"
@@ -209,6 +213,65 @@ TEST(StreamedEvaluation, KittiEvalStreamReportEqualsTheWholeSetReport) {
   EXPECT_FALSE(whole.sequences.empty());
   EXPECT_EQ(report_to_json(rep), report_to_json(whole));
   EXPECT_EQ(report_to_markdown(rep), report_to_markdown(whole));
+}
+
+// report_to_json renders the per-sequence rows an element at a time (a document tree of all of
+// them took ~40 KB per sequence); the text is what one nlohmann::ordered_json dump(2) gives.
+TEST(StreamedEvaluation, ReportJsonIsTheWholeDocumentsDump) {
+  using ojson = nlohmann::ordered_json;
+  EvalReport rep;
+  rep.protocol = "kitti";
+  rep.settings = {{"gt", "dir with \"quotes\"\nand a newline"}, {"sequences", "3"}};
+  auto row = [](const std::string& name, double v) {
+    return MetricRow{name, {{"sAMOTA", v, MetricKind::Ratio},
+                            {"IDS", 3, MetricKind::Count},
+                            {"MOTP", std::numeric_limits<double>::quiet_NaN(), MetricKind::Value}}};
+  };
+  rep.classes = {row("Car", 0.5)};
+  rep.aggregates = {row("All", 0.25)};
+  for (int i = 0; i < 3; ++i) rep.sequences.push_back({"seq\t" + std::to_string(i), {row("Car", 0.1 * i), row("Pedestrian", 1.0 / 3)}});
+  rep.sequences.push_back({"no rows", {}});
+  rep.curves = {{"Car", "recall", {0.1, 0.2}, {{"sMOTA", {0.3, std::numeric_limits<double>::infinity()}}}}};
+  rep.notes = {"a note"};
+
+  auto num = [](double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); };
+  auto row_json = [&](const MetricRow& r) {
+    ojson metrics = ojson::array();
+    for (const auto& m : r.metrics) metrics.push_back({{"name", m.name}, {"value", num(m.value)}, {"kind", metric_kind_name(m.kind)}});
+    return ojson{{"name", r.name}, {"metrics", metrics}};
+  };
+  ojson j;
+  j["protocol"] = rep.protocol;
+  ojson settings = ojson::object();
+  for (const auto& [k, v] : rep.settings) settings[k] = v;
+  j["settings"] = settings;
+  j["classes"] = ojson::array();
+  for (const auto& r : rep.classes) j["classes"].push_back(row_json(r));
+  j["aggregates"] = ojson::array();
+  for (const auto& r : rep.aggregates) j["aggregates"].push_back(row_json(r));
+  j["sequences"] = ojson::array();
+  for (const auto& sr : rep.sequences) {
+    ojson rows = ojson::array();
+    for (const auto& r : sr.rows) rows.push_back(row_json(r));
+    j["sequences"].push_back({{"sequence", sr.sequence}, {"rows", rows}});
+  }
+  j["curves"] = ojson::array();
+  for (const auto& c : rep.curves) {
+    ojson xs = ojson::array();
+    for (double x : c.x) xs.push_back(num(x));
+    ojson series = ojson::array();
+    for (const auto& [name, ys] : c.series) {
+      ojson v = ojson::array();
+      for (double y : ys) v.push_back(num(y));
+      series.push_back({{"name", name}, {"values", v}});
+    }
+    j["curves"].push_back({{"row", c.row}, {"x_name", c.x_name}, {"x", xs}, {"series", series}});
+  }
+  j["notes"] = rep.notes;
+  EXPECT_EQ(report_to_json(rep), j.dump(2) + "\n");
+  rep.sequences.clear();
+  j["sequences"] = ojson::array();
+  EXPECT_EQ(report_to_json(rep), j.dump(2) + "\n");
 }
 
 }  // namespace nova

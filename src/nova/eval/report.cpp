@@ -146,12 +146,9 @@ std::string report_to_json(const EvalReport& rep) {
   for (const auto& r : rep.classes) j["classes"].push_back(row_to_json(r));
   j["aggregates"] = ojson::array();
   for (const auto& r : rep.aggregates) j["aggregates"].push_back(row_to_json(r));
+  // The per-sequence breakdown (thousands of rows on a large set) is rendered an element at a
+  // time into the dump below: a document tree of all of it took ~40 KB per sequence.
   j["sequences"] = ojson::array();
-  for (const auto& s : rep.sequences) {
-    ojson rows = ojson::array();
-    for (const auto& r : s.rows) rows.push_back(row_to_json(r));
-    j["sequences"].push_back({{"sequence", s.sequence}, {"rows", rows}});
-  }
   j["curves"] = ojson::array();
   for (const auto& c : rep.curves) {
     ojson xs = ojson::array();
@@ -165,7 +162,41 @@ std::string report_to_json(const EvalReport& rep) {
     j["curves"].push_back({{"row", c.row}, {"x_name", c.x_name}, {"x", xs}, {"series", series}});
   }
   j["notes"] = rep.notes;
-  return j.dump(2) + "\n";
+  std::string text = j.dump(2) + "\n";
+  if (rep.sequences.empty()) return text;
+  // dump(2) nests each element 4 spaces deep inside the top-level "sequences" array. The elements
+  // go straight into the one output string, sized exactly by a first pass, so that the peak is
+  // the file's own size.
+  const std::string empty = "\n  \"sequences\": []";
+  const std::size_t at = text.find(empty);
+  NOVA_ASSERT(at != std::string::npos);
+  auto element = [&](std::size_t i) {
+    const SequenceRows& sr = rep.sequences[i];
+    ojson rows = ojson::array();
+    for (const auto& r : sr.rows) rows.push_back(row_to_json(r));
+    return ojson{{"sequence", sr.sequence}, {"rows", rows}}.dump(2);
+  };
+  const std::string open = "\n  \"sequences\": [", close = "\n  ]";
+  std::size_t size = text.size() - empty.size() + open.size() + close.size();
+  for (std::size_t i = 0; i < rep.sequences.size(); ++i) {
+    const std::string e = element(i);
+    size += (i == 0 ? 5 : 6) + e.size() + 4 * static_cast<std::size_t>(std::count(e.begin(), e.end(), '\n'));
+  }
+  std::string out;
+  out.reserve(size);
+  out.append(text, 0, at);
+  out += open;
+  for (std::size_t i = 0; i < rep.sequences.size(); ++i) {
+    out += i == 0 ? "\n    " : ",\n    ";
+    for (char c : element(i)) {
+      out += c;
+      if (c == '\n') out += "    ";
+    }
+  }
+  out += close;
+  out.append(text, at + empty.size(), std::string::npos);
+  NOVA_ASSERT(out.size() == size);
+  return out;
 }
 
 EvalReport report_from_json(const std::string& text, const std::string& source) {
