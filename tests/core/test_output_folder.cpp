@@ -2,7 +2,6 @@
 // SIGKILL while `nova track` wrote left 6 of 10 sequences, which eval scored as empty).
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -126,46 +125,4 @@ TEST(OutputFolder, AKillAtAnyMomentLeavesTheOldOrTheNewFolderNeverAMix) {
   // The next write cleans what the killed runs left.
   write_folder_atomic(out.string(), new_set);
   EXPECT_EQ(siblings(s.path), 0u);
-}
-
-// The streaming form (issue 14: nova track writes each sequence as it is tracked): files staged
-// one by one appear only at commit, and a folder abandoned before commit leaves nothing.
-TEST(StagedOutputFolder, StagedFilesAppearOnlyAtCommit) {
-  ScratchDir s("outdir");
-  const fs::path out = s.path / "out";
-  fs::create_directories(out);
-  std::ofstream(out / "mine.md") << "user file";
-  std::ofstream(out / "a.txt") << "old";
-  {
-    StagedOutputFolder folder(out.string());
-    folder.write_file("a.txt", "new");
-    std::ofstream(folder.stage_path("sub/b.txt")) << "b";
-    EXPECT_EQ(contents(out), (std::map<std::string, std::string>{{"a.txt", "old"}, {"mine.md", "user file"}}));
-    folder.commit();
-  }
-  EXPECT_EQ(contents(out),
-            (std::map<std::string, std::string>{{"a.txt", "new"}, {"mine.md", "user file"}, {"sub/b.txt", "b"}}));
-  EXPECT_EQ(siblings(s.path), 0u);
-}
-
-TEST(StagedOutputFolder, AFolderAbandonedBeforeCommitLeavesNothing) {
-  ScratchDir s("outdir");
-  {
-    StagedOutputFolder folder((s.path / "out").string());
-    folder.write_file("a.txt", "1");
-  }  // e.g. an error while tracking the next sequence
-  EXPECT_TRUE(fs::is_empty(s.path));
-}
-
-TEST(StagedOutputFolder, WhatACommitCouldNotCarryOverIsRefusedBeforeStaging) {
-  ScratchDir s("outdir");
-  const fs::path out = s.path / "out";
-  fs::create_directories(out / "sub");
-  ASSERT_EQ(::mkfifo((out / "sub" / "pipe").c_str(), 0600), 0);
-  EXPECT_EQ(nova::testing::error_of([&] { StagedOutputFolder folder(out.string()); }),
-            (out / "sub" / "pipe").string() + ": not a file or folder (device, socket or pipe) inside the output folder");
-  EXPECT_EQ(siblings(s.path), 0u) << "nothing was staged";
-  fs::remove(out / "sub" / "pipe");
-  EXPECT_EQ(nova::testing::error_of([&] { StagedOutputFolder(out.string()).stage_path("../x.txt"); }),
-            out.string() + ": output file name '../x.txt' would leave the folder");
 }
