@@ -21,12 +21,6 @@ struct CandidateIds {  // tokenized candidate section for one (label, frame), bo
   std::vector<int> ids;
 };
 
-struct Row {  // one fast-path row: a track's history followed by some of its candidates
-  int history = 0;
-  int first = 0, count = 0;  // range in the grouped pair order
-  int length = 0;            // tokens
-};
-
 }  // namespace
 
 struct NovaPairScorer::Impl {
@@ -46,9 +40,8 @@ struct NovaPairScorer::Impl {
   std::deque<CandidateIds> cand_cache;  // deque: references stay valid while it grows
   std::vector<const std::vector<int>*> cand_ids;
   std::vector<std::vector<int>> cand_text_ids;  // text-geometry mode: per pair
-  std::vector<int> order;         // pair indices grouped by history
-  std::vector<int> group_begin;   // per history: start in `order`
-  std::vector<Row> rows;
+  BatchPlan plan;                 // grouping, rows and forwards of the current call (batch_plan.hpp)
+  std::vector<int> hist_tokens, pair_tokens;  // section lengths for the planner
   std::vector<int64_t> ids, pos, slot_idx, last_idx;
   std::vector<uint8_t> mask;
   std::vector<float> feats;
@@ -110,6 +103,134 @@ struct NovaPairScorer::Impl {
       ++used;
     }
   }
+
+  // Tokenizes each history that has pairs once, and each pair's candidate section (box mode: once
+  // per (label, frame); the cache drops old frames between calls); sizes for the planner.
+  void tokenize_sections(std::span<const std::span<const Detection>> histories, std::span<const Detection> candidates,
+                         std::span<const PairRef> pairs) {
+    const bool box_mode = opt.prompt.geometry == GeometryMode::BoxToken;
+    const size_t H = histories.size();
+    if (cand_cache.size() > 256) cand_cache.clear();
+    if (hist_ids.size() < H) {
+      hist_ids.resize(H);
+      hist_feats.resize(H);
+    }
+    hist_tokens.assign(H, 0);
+    for (size_t h = 0; h < H; ++h) {
+      if (!plan.has_pairs(h)) continue;
+      hist_ids[h] = m->tokenizer->encode(history_section(histories[h], split, opt.prompt));
+      hist_tokens[h] = static_cast<int>(hist_ids[h].size());
+      hist_feats[h].clear();
+      if (box_mode) {
+        const Detection* anchor = geometry_anchor(histories[h], opt.prompt);
+        for (const auto& d : shown_history(histories[h], opt.prompt))
+          hist_feats[h].push_back(box_features(d, opt.prompt.frame, anchor));
+      }
+    }
+    cand_ids.assign(pairs.size(), nullptr);
+    pair_tokens.assign(pairs.size(), 0);
+    if (!box_mode) cand_text_ids.resize(pairs.size());
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const Detection& c = candidates[pairs[i].candidate];
+      if (box_mode) {
+        cand_ids[i] = &candidate_ids(c);
+      } else {
+        cand_text_ids[i] = m->tokenizer->encode(candidate_section(c, split, opt.prompt));
+        cand_ids[i] = &cand_text_ids[i];
+      }
+      pair_tokens[i] = static_cast<int>(cand_ids[i]->size());
+    }
+  }
+
+  // Fills ids / pos / mask / <box> slots for one planned forward of B rows × R tokens after the
+  // nh header tokens: each row's history attends causally to the header and itself, each
+  // candidate block to the header, the history and itself; padding sees the header only.
+  void fill_forward(const PlannedForward& f, std::span<const std::span<const Detection>> histories,
+                    std::span<const Detection> candidates, std::span<const PairRef> pairs) {
+    const bool box_mode = opt.prompt.geometry == GeometryMode::BoxToken;
+    const int64_t nh = static_cast<int64_t>(header_ids.size());
+    const int64_t B = static_cast<int64_t>(f.rows), R = f.padded_length, S = nh + R;
+    ids.assign(B * R, 0);
+    pos.assign(B * R, 0);
+    mask.assign(B * R * S, 0);
+    slot_idx.clear();
+    feats.clear();
+    last_idx.clear();
+    out_pair.clear();
+    auto allow = [&](int64_t b, int64_t i, int64_t from, int64_t to) {  // columns [from, to) of query (b, i)
+      std::memset(&mask[(b * R + i) * S + from], 1, static_cast<size_t>(to - from));
+    };
+    for (int64_t b = 0; b < B; ++b) {
+      const PlannedRow& row = plan.rows[f.first_row + b];
+      const auto& hid = hist_ids[row.history];
+      const int64_t hl = static_cast<int64_t>(hid.size());
+      for (int64_t i = 0; i < hl; ++i) {
+        ids[b * R + i] = hid[i];
+        pos[b * R + i] = nh + i;
+        allow(b, i, 0, nh + i + 1);  // header + history up to itself
+      }
+      size_t used = 0;
+      const auto& hf = hist_feats[row.history];
+      add_slots(hid, b * R, hf.data(), hf.size(), used);
+      if (used != hf.size()) throw Error("history prompt has fewer <box> tokens than boxes");
+      int64_t o = hl;
+      for (int k = 0; k < row.count; ++k) {
+        const int pair = plan.order[row.first + k];
+        const auto& cid = *cand_ids[pair];
+        const int64_t cl = static_cast<int64_t>(cid.size());
+        for (int64_t j = 0; j < cl; ++j) {
+          ids[b * R + o + j] = cid[j];
+          pos[b * R + o + j] = nh + hl + j;  // continues right after the history
+          allow(b, o + j, 0, nh + hl);          // header + the track's history
+          allow(b, o + j, nh + o, nh + o + j + 1);  // its own block, causally
+        }
+        if (box_mode) {
+          const auto feat = box_features(candidates[pairs[pair].candidate], opt.prompt.frame,
+                                         geometry_anchor(histories[pairs[pair].history], opt.prompt));
+          size_t u = 0;
+          add_slots(cid, b * R + o, &feat, 1, u);
+          if (u != 1) throw Error("candidate prompt must hold exactly one <box> token");
+        }
+        last_idx.push_back(b * R + o + cl - 1);
+        out_pair.push_back(pair);
+        o += cl;
+      }
+      for (int64_t i = o; i < R; ++i) allow(b, i, 0, nh);  // padding: sees the header only (no NaN)
+    }
+  }
+
+  // Runs the filled forward on the cached header KV and writes p_yes of its pairs into p.
+  void run_forward(const PlannedForward& f, std::vector<float>& p) {
+    const auto& cfg = m->lm->config;
+    const int64_t nh = static_cast<int64_t>(header_ids.size());
+    const int64_t B = static_cast<int64_t>(f.rows), R = f.padded_length, S = nh + R;
+    auto dec = decoder();
+    auto ids_t = torch::from_blob(ids.data(), {B, R}, torch::kInt64);
+    auto pos_t = torch::from_blob(pos.data(), {B, R}, torch::kInt64);
+    auto mask_t = torch::from_blob(mask.data(), {B, R, S}, torch::kBool);
+    auto e = embed_with_boxes(ids_t, B, R);
+    KVCache past;
+    for (size_t l = 0; l < header_kv.key.size(); ++l) {
+      past.key.push_back(header_kv.key[l].expand({B, -1, -1, -1}));
+      past.value.push_back(header_kv.value[l].expand({B, -1, -1, -1}));
+    }
+    auto hidden = dec->model->forward(e, pos_t, mask_t, &past, nullptr);  // [B, R, d]
+    const int64_t np = static_cast<int64_t>(last_idx.size());
+    auto last = torch::from_blob(last_idx.data(), {np}, torch::kInt64);
+    auto h_last = hidden.view({B * R, cfg.hidden_size}).index_select(0, last);  // [np, d]
+    auto two = dec->logits_for(h_last, no_yes).to(torch::kFloat32);          // [np, 2]
+    auto py = torch::softmax(two, 1).select(1, 1).contiguous();
+    const float* pp = py.data_ptr<float>();
+    for (int64_t k = 0; k < np; ++k) {
+      // NaN would compare false against every threshold and silently turn the vetoes off.
+      if (std::isnan(pp[k])) throw FatalError(nan_message());
+      p[out_pair[k]] = pp[k];
+    }
+    counters.forwards += 1;
+    counters.tokens += B * R;
+    counters.flops += B * R * linear_flops + attention_flops(B * R, S) + np * 4.0 * cfg.hidden_size +
+                      slot_idx.size() * geo_flops;
+  }
 };
 
 NovaPairScorer::NovaPairScorer(std::shared_ptr<NovaLm> model, ClassSplit split, ScorerOptions options)
@@ -170,6 +291,7 @@ float NovaPairScorer::score_one(std::span<const Detection> history, const Detect
   return p;
 }
 
+// Every pair of the frame: plan the batch layout (batch_plan.hpp), then fill and run each forward.
 void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> histories,
                                  std::span<const Detection> candidates, std::span<const PairRef> pairs,
                                  std::vector<float>& p) {
@@ -177,154 +299,17 @@ void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> his
   p.assign(pairs.size(), 0.0f);
   if (pairs.empty()) return;
   torch::NoGradGuard ng;
-  const bool box_mode = I.opt.prompt.geometry == GeometryMode::BoxToken;
-  const size_t H = histories.size();
   for (const auto& pr : pairs)
-    NOVA_ASSERT(pr.history >= 0 && size_t(pr.history) < H && pr.candidate >= 0 &&
+    NOVA_ASSERT(pr.history >= 0 && size_t(pr.history) < histories.size() && pr.candidate >= 0 &&
                 size_t(pr.candidate) < candidates.size());
-
-  // Group the pairs by history (stable: candidates keep their order within a track).
-  I.group_begin.assign(H + 1, 0);
-  for (const auto& pr : pairs) ++I.group_begin[pr.history + 1];
-  for (size_t h = 0; h < H; ++h) I.group_begin[h + 1] += I.group_begin[h];
-  I.order.assign(pairs.size(), 0);
-  {
-    std::vector<int> fill(I.group_begin.begin(), I.group_begin.end() - 1);
-    for (size_t i = 0; i < pairs.size(); ++i) I.order[fill[pairs[i].history]++] = static_cast<int>(i);
-  }
-
-  // Tokenize each used history once, each distinct candidate section once (the cache is keyed
-  // by label and frame; old frames are dropped between calls).
-  if (I.cand_cache.size() > 256) I.cand_cache.clear();
-  if (I.hist_ids.size() < H) {
-    I.hist_ids.resize(H);
-    I.hist_feats.resize(H);
-  }
-  for (size_t h = 0; h < H; ++h) {
-    if (I.group_begin[h] == I.group_begin[h + 1]) continue;
-    I.hist_ids[h] = I.m->tokenizer->encode(history_section(histories[h], I.split, I.opt.prompt));
-    I.hist_feats[h].clear();
-    if (box_mode) {
-      const Detection* anchor = geometry_anchor(histories[h], I.opt.prompt);
-      for (const auto& d : shown_history(histories[h], I.opt.prompt))
-        I.hist_feats[h].push_back(box_features(d, I.opt.prompt.frame, anchor));
-    }
-  }
-  I.cand_ids.assign(pairs.size(), nullptr);
-  if (!box_mode) I.cand_text_ids.resize(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const Detection& c = candidates[pairs[i].candidate];
-    if (box_mode) {
-      I.cand_ids[i] = &I.candidate_ids(c);
-    } else {
-      I.cand_text_ids[i] = I.m->tokenizer->encode(candidate_section(c, I.split, I.opt.prompt));
-      I.cand_ids[i] = &I.cand_text_ids[i];
-    }
-  }
-
-  // Rows: a history and up to max_candidates_per_row of its candidates.
-  I.rows.clear();
-  for (size_t h = 0; h < H; ++h) {
-    for (int b = I.group_begin[h]; b < I.group_begin[h + 1]; b += I.opt.max_candidates_per_row) {
-      Row r;
-      r.history = static_cast<int>(h);
-      r.first = b;
-      r.count = std::min(I.opt.max_candidates_per_row, I.group_begin[h + 1] - b);
-      r.length = static_cast<int>(I.hist_ids[h].size());
-      for (int k = 0; k < r.count; ++k) r.length += static_cast<int>(I.cand_ids[I.order[b + k]]->size());
-      I.rows.push_back(r);
-    }
-  }
-
+  group_pairs_by_history(pairs, histories.size(), I.plan);
+  I.tokenize_sections(histories, candidates, pairs);
+  plan_rows(I.hist_tokens, I.pair_tokens, I.opt.max_candidates_per_row, I.plan);
+  plan_forwards(I.opt.max_tokens_per_forward, I.plan);
   I.ensure_header();
-  const int64_t nh = static_cast<int64_t>(I.header_ids.size());
-  const auto& cfg = I.m->lm->config;
-  auto dec = I.decoder();
-  size_t r0 = 0;
-  while (r0 < I.rows.size()) {
-    // Greedy: as many rows as fit the token budget at the padded length.
-    int64_t R = I.rows[r0].length;
-    size_t r1 = r0 + 1;
-    while (r1 < I.rows.size()) {
-      const int64_t R2 = std::max<int64_t>(R, I.rows[r1].length);
-      if (static_cast<int64_t>(r1 - r0 + 1) * R2 > I.opt.max_tokens_per_forward) break;
-      R = R2;
-      ++r1;
-    }
-    const int64_t B = static_cast<int64_t>(r1 - r0), S = nh + R;
-    I.ids.assign(B * R, 0);
-    I.pos.assign(B * R, 0);
-    I.mask.assign(B * R * S, 0);
-    I.slot_idx.clear();
-    I.feats.clear();
-    I.last_idx.clear();
-    I.out_pair.clear();
-    auto allow = [&](int64_t b, int64_t i, int64_t from, int64_t to) {  // columns [from, to) of query (b, i)
-      std::memset(&I.mask[(b * R + i) * S + from], 1, static_cast<size_t>(to - from));
-    };
-    for (int64_t b = 0; b < B; ++b) {
-      const Row& row = I.rows[r0 + b];
-      const auto& hid = I.hist_ids[row.history];
-      const int64_t hl = static_cast<int64_t>(hid.size());
-      for (int64_t i = 0; i < hl; ++i) {
-        I.ids[b * R + i] = hid[i];
-        I.pos[b * R + i] = nh + i;
-        allow(b, i, 0, nh + i + 1);  // header + history up to itself
-      }
-      size_t used = 0;
-      const auto& hf = I.hist_feats[row.history];
-      I.add_slots(hid, b * R, hf.data(), hf.size(), used);
-      if (used != hf.size()) throw Error("history prompt has fewer <box> tokens than boxes");
-      int64_t o = hl;
-      for (int k = 0; k < row.count; ++k) {
-        const int pair = I.order[row.first + k];
-        const auto& cid = *I.cand_ids[pair];
-        const int64_t cl = static_cast<int64_t>(cid.size());
-        for (int64_t j = 0; j < cl; ++j) {
-          I.ids[b * R + o + j] = cid[j];
-          I.pos[b * R + o + j] = nh + hl + j;  // continues right after the history
-          allow(b, o + j, 0, nh + hl);          // header + the track's history
-          allow(b, o + j, nh + o, nh + o + j + 1);  // its own block, causally
-        }
-        if (box_mode) {
-          const auto f = box_features(candidates[pairs[pair].candidate], I.opt.prompt.frame,
-                                      geometry_anchor(histories[pairs[pair].history], I.opt.prompt));
-          size_t u = 0;
-          I.add_slots(cid, b * R + o, &f, 1, u);
-          if (u != 1) throw Error("candidate prompt must hold exactly one <box> token");
-        }
-        I.last_idx.push_back(b * R + o + cl - 1);
-        I.out_pair.push_back(pair);
-        o += cl;
-      }
-      for (int64_t i = o; i < R; ++i) allow(b, i, 0, nh);  // padding: sees the header only (no NaN)
-    }
-    auto ids_t = torch::from_blob(I.ids.data(), {B, R}, torch::kInt64);
-    auto pos_t = torch::from_blob(I.pos.data(), {B, R}, torch::kInt64);
-    auto mask_t = torch::from_blob(I.mask.data(), {B, R, S}, torch::kBool);
-    auto e = I.embed_with_boxes(ids_t, B, R);
-    KVCache past;
-    for (size_t l = 0; l < I.header_kv.key.size(); ++l) {
-      past.key.push_back(I.header_kv.key[l].expand({B, -1, -1, -1}));
-      past.value.push_back(I.header_kv.value[l].expand({B, -1, -1, -1}));
-    }
-    auto hidden = dec->model->forward(e, pos_t, mask_t, &past, nullptr);  // [B, R, d]
-    const int64_t np = static_cast<int64_t>(I.last_idx.size());
-    auto last = torch::from_blob(I.last_idx.data(), {np}, torch::kInt64);
-    auto h_last = hidden.view({B * R, cfg.hidden_size}).index_select(0, last);       // [np, d]
-    auto two = dec->logits_for(h_last, I.no_yes).to(torch::kFloat32);            // [np, 2]
-    auto py = torch::softmax(two, 1).select(1, 1).contiguous();
-    const float* pp = py.data_ptr<float>();
-    for (int64_t k = 0; k < np; ++k) {
-      // NaN would compare false against every threshold and silently turn the vetoes off.
-      if (std::isnan(pp[k])) throw FatalError(I.nan_message());
-      p[I.out_pair[k]] = pp[k];
-    }
-    I.counters.forwards += 1;
-    I.counters.tokens += B * R;
-    I.counters.flops += B * R * I.linear_flops + I.attention_flops(B * R, S) + np * 4.0 * cfg.hidden_size +
-                        I.slot_idx.size() * I.geo_flops;
-    r0 = r1;
+  for (const PlannedForward& f : I.plan.forwards) {
+    I.fill_forward(f, histories, candidates, pairs);
+    I.run_forward(f, p);
   }
   I.counters.pairs += static_cast<long long>(pairs.size());
 }

@@ -16,6 +16,7 @@
 
 #include "nova/data/class_split.hpp"
 #include "nova/data/detection.hpp"
+#include "nova/model/batch_plan.hpp"  // PairRef
 #include "nova/model/prompt.hpp"
 
 namespace nova::model {
@@ -30,11 +31,6 @@ struct ScorerOptions {
   int max_candidates_per_row = 48;    // a track with more candidates gets several rows
 };
 
-// One pair of a batch: which history (index into the histories span) and which candidate.
-struct PairRef {
-  int history = 0;
-  int candidate = 0;
-};
 
 // Work done since reset_counters(): for GFLOP/s figures.
 struct ScorerCounters {

@@ -1,0 +1,51 @@
+#include "nova/model/batch_plan.hpp"
+
+#include <algorithm>
+
+namespace nova::model {
+
+void group_pairs_by_history(std::span<const PairRef> pairs, std::size_t histories, BatchPlan& plan) {
+  plan.group_begin.assign(histories + 1, 0);
+  for (const auto& pr : pairs) ++plan.group_begin[pr.history + 1];
+  for (std::size_t h = 0; h < histories; ++h) plan.group_begin[h + 1] += plan.group_begin[h];
+  plan.order.assign(pairs.size(), 0);
+  std::vector<int> fill(plan.group_begin.begin(), plan.group_begin.end() - 1);
+  for (std::size_t i = 0; i < pairs.size(); ++i) plan.order[fill[pairs[i].history]++] = static_cast<int>(i);
+}
+
+void plan_rows(std::span<const int> history_tokens, std::span<const int> pair_tokens, int max_candidates_per_row,
+               BatchPlan& plan) {
+  plan.rows.clear();
+  const std::size_t histories = plan.group_begin.size() - 1;
+  for (std::size_t h = 0; h < histories; ++h) {
+    for (int b = plan.group_begin[h]; b < plan.group_begin[h + 1]; b += max_candidates_per_row) {
+      PlannedRow r;
+      r.history = static_cast<int>(h);
+      r.first = b;
+      r.count = std::min(max_candidates_per_row, plan.group_begin[h + 1] - b);
+      r.length = history_tokens[h];
+      for (int k = 0; k < r.count; ++k) r.length += pair_tokens[plan.order[b + k]];
+      plan.rows.push_back(r);
+    }
+  }
+}
+
+void plan_forwards(std::int64_t max_tokens_per_forward, BatchPlan& plan) {
+  plan.forwards.clear();
+  std::size_t r0 = 0;
+  while (r0 < plan.rows.size()) {
+    // Greedy: as many rows as fit the token budget at the padded length.
+    std::int64_t padded = plan.rows[r0].length;
+    std::size_t r1 = r0 + 1;
+    while (r1 < plan.rows.size()) {
+      const std::int64_t longer = std::max<std::int64_t>(padded, plan.rows[r1].length);
+      if (static_cast<std::int64_t>(r1 - r0 + 1) * longer > max_tokens_per_forward) break;
+      padded = longer;
+      ++r1;
+    }
+    plan.forwards.push_back({r0, r1 - r0, padded});
+    r0 = r1;
+  }
+}
+
+}  // namespace nova::model
