@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <system_error>
 
 #include "nova/core/error.hpp"
@@ -45,19 +44,24 @@ void require_carriable(const fs::path& dir) {
   }
 }
 
-// Carries every entry of `from` that the new set did not write into `to`: regular files as hard
-// links (a copy where the filesystem refuses links), symlinks as symlinks, folders recursively.
-void carry_over(const fs::path& from, const fs::path& to, const fs::path& rel, const std::set<std::string>& written) {
+// Carries every entry of `from` that the new set did not write into `to` (the staging folder,
+// which holds exactly the new set): regular files as hard links (a copy where the filesystem
+// refuses links), symlinks as symlinks, folders recursively; an entry the new set has is kept new.
+void carry_over(const fs::path& from, const fs::path& to) {
   for (const auto& e : fs::directory_iterator(from)) {
-    const fs::path r = rel / e.path().filename();
-    if (written.count(r.string())) continue;
     const fs::path dst = to / e.path().filename();
     const auto st = e.symlink_status();
-    if (fs::is_symlink(st)) {
-      fs::copy_symlink(e.path(), dst);
-    } else if (fs::is_directory(st)) {
+    std::error_code ec;
+    const auto dst_st = fs::symlink_status(dst, ec);
+    const bool staged = !ec && fs::exists(dst_st);
+    if (fs::is_directory(st)) {
+      if (staged && !fs::is_directory(dst_st)) continue;
       fs::create_directories(dst);
-      carry_over(e.path(), dst, r, written);
+      carry_over(e.path(), dst);
+    } else if (staged) {
+      continue;
+    } else if (fs::is_symlink(st)) {
+      fs::copy_symlink(e.path(), dst);
     } else if (fs::is_regular_file(st)) {
       if (::link(e.path().c_str(), dst.c_str()) != 0) fs::copy_file(e.path(), dst);
     } else {
@@ -121,7 +125,6 @@ std::string StagedOutputFolder::stage_path(const std::string& rel) {
   } catch (const fs::filesystem_error& e) {
     throw Error(out_dir_ + ": cannot prepare the output folder: " + e.code().message());
   }
-  written_.insert(r.string());
   return p.string();
 }
 
@@ -137,7 +140,7 @@ void StagedOutputFolder::commit() {
   if (committed_) throw Error(out_dir_ + ": output folder committed twice");
   std::error_code ec;
   try {
-    if (existed_) carry_over(out_, tmp_, fs::path(), written_);
+    if (existed_) carry_over(out_, tmp_);
   } catch (const fs::filesystem_error& e) {
     throw Error(out_dir_ + ": cannot prepare the output folder: " + e.code().message());
   }

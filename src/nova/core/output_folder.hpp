@@ -1,7 +1,6 @@
 #pragma once
 // A folder of outputs (one file per sequence) that appears whole or not at all: a run killed
 // while writing leaves the previous folder as it was, never 6 of 10 sequences.
-#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -24,8 +23,7 @@ class StagedOutputFolder {
   StagedOutputFolder(const StagedOutputFolder&) = delete;
   StagedOutputFolder& operator=(const StagedOutputFolder&) = delete;
 
-  // Where file `rel` (relative, subfolders allowed, no "..") is staged; creates its folder and
-  // records it as part of the new set.
+  // Where file `rel` (relative, subfolders allowed, no "..") is staged; creates its folder.
   std::string stage_path(const std::string& rel);
   void write_file(const std::string& rel, std::string_view content);
   // The temporary folder itself (scratch files a writer removes before commit belong here too).
@@ -36,7 +34,6 @@ class StagedOutputFolder {
   std::string out_dir_;  // as given, for messages
   std::string out_, tmp_;
   bool existed_ = false, committed_ = false;
-  std::set<std::string> written_;  // normalised relative paths of the new set
 };
 
 // Throws nova::Error "<out_dir>: output file name '<rel>' would leave the folder" for an empty,

@@ -8,6 +8,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/line_reader.hpp"
 
 namespace nova {
 namespace fs = std::filesystem;
@@ -24,9 +25,10 @@ int int_field(std::string_view text, const FieldContext& ctx, std::string_view f
 
 std::vector<SeqmapEntry> read_seqmap(const std::string& path) {
   std::vector<SeqmapEntry> out;
-  const auto lines = read_lines(path);
-  for (size_t n = 0; n < lines.size(); ++n) {
-    const auto f = split_fields(lines[n], " \t", true);
+  LineReader lines(path);  // a line at a time: a 5000-scene seqmap is not held twice
+  for (std::string line; lines.next(line);) {
+    const long n = lines.line_number() - 1;
+    const auto f = split_fields(line, " \t", true);
     if (f.empty()) continue;
     const FieldContext ctx{path, static_cast<long>(n + 1)};
     if (f.size() != 4) throw error_at(path, n + 1, "expected 4 fields, got " + std::to_string(f.size()));
@@ -40,9 +42,10 @@ std::vector<SeqmapEntry> read_seqmap(const std::string& path) {
     // Listed twice, a sequence would be tracked and evaluated twice.
     for (const auto& seen : out)
       if (seen.name == e.name) throw error_at(path, n + 1, "sequence '" + e.name + "' is listed twice");
-    out.push_back(e);
+    out.push_back(std::move(e));
   }
   if (out.empty()) throw Error(path + ": seqmap lists no sequences");
+  out.shrink_to_fit();
   return out;
 }
 

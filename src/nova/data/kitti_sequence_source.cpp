@@ -74,7 +74,12 @@ class KittiSequences : public SequenceSource {
   KittiSequences(const std::string& root, const ClassSplit& split, const KittiLoadOptions& opt)
       : root_(root), split_(split), opt_(opt) {
     if (!fs::is_directory(root)) throw Error(root + ": not a directory");
-    for (const SeqmapEntry& e : read_seqmap((fs::path(root) / "seqmap.txt").string())) infos_.push_back(check(e));
+    {
+      std::vector<SeqmapEntry> seqmap = read_seqmap((fs::path(root) / "seqmap.txt").string());
+      infos_.reserve(seqmap.size());  // kept for the whole run: sized once
+      for (SeqmapEntry& e : seqmap) infos_.push_back(Info{std::move(e), 0, true});
+    }
+    for (Info& info : infos_) check(info);
   }
   std::size_t size() const override { return infos_.size(); }
   const std::string& name(std::size_t i) const override { return infos_.at(i).entry.name; }
@@ -98,8 +103,8 @@ class KittiSequences : public SequenceSource {
   };
 
   // Reads every file of the sequence once, a row at a time, as read_kitti_sequence would.
-  Info check(const SeqmapEntry& e) const {
-    Info info{e, e.num_frames, true};
+  void check(Info& info) const {
+    const SeqmapEntry& e = info.entry;
     const KittiCalib calib = read_kitti_sequence_calib(root_, e);
     int extent = e.num_frames;
     if (opt_.load_detections)
@@ -116,7 +121,6 @@ class KittiSequences : public SequenceSource {
       extent = std::max<int>(extent, read_kitti_labels(label_path, calib, split_, e.num_frames).size());
     warn_kitti_frames_past_seqmap(e, extent);
     info.frames = extent;
-    return info;
   }
 
   std::string root_;
