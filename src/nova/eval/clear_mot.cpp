@@ -372,10 +372,19 @@ ClearMotResult ClearMotEvaluator::evaluate(ClearMotMatchLog* best_log) {
   ClearMotResult res;
   const ClearMotRun first = run();
   const auto [thresholds, levels] = sweep_thresholds(tp_scores_, first.tp + first.fn, opt_.num_levels);
+  const double best_threshold = summarise_recall_sweep(
+      thresholds, levels, opt_.num_levels, [&](size_t k) { return run(thresholds[k], levels[k]); }, res);
+  res.best = run(best_threshold, 1.0, best_log);
+  return res;
+}
+
+double summarise_recall_sweep(const std::vector<double>& thresholds, const std::vector<double>& levels,
+                              int num_levels, const std::function<ClearMotRun(std::size_t k)>& pass,
+                              ClearMotResult& res) {
   double best_mota = 0, best_threshold = -10000;
   double sum_smota = 0, sum_mota = 0, sum_motp = 0;
-  for (size_t k = 0; k < thresholds.size(); ++k) {
-    const ClearMotRun r = run(thresholds[k], levels[k]);
+  for (std::size_t k = 0; k < thresholds.size(); ++k) {
+    const ClearMotRun r = pass(k);
     sum_smota += r.smota;
     sum_mota += r.mota;
     sum_motp += r.motp;
@@ -387,12 +396,11 @@ ClearMotResult ClearMotEvaluator::evaluate(ClearMotMatchLog* best_log) {
     }
   }
   res.num_levels = static_cast<int>(thresholds.size());
-  const double denom = static_cast<double>(opt_.num_levels);
+  const double denom = static_cast<double>(num_levels);
   res.samota = sum_smota / denom;
   res.amota = sum_mota / denom;
   res.amotp = sum_motp / denom;
-  res.best = run(best_threshold, 1.0, best_log);
-  return res;
+  return best_threshold;
 }
 
 }  // namespace nova

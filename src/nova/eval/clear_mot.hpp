@@ -16,6 +16,7 @@
 //   * thresholds from the unfiltered pass's TP scores, the recall sweep, sMOTA/MOTA/MOTP per
 //     level, sums divided by 40, and the single-threshold metrics at the best-MOTA threshold;
 //   * IDS / FRAG / MT / ML from each GT trajectory's per-appearance list, as the reference.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -145,5 +146,12 @@ std::pair<std::vector<double>, std::vector<double>> sweep_thresholds(std::vector
 // streamed evaluation keeps one entry per distinct score rather than one per true positive.
 std::pair<std::vector<double>, std::vector<double>> sweep_thresholds_of_runs(
     const std::vector<std::pair<double, long>>& descending_runs, long num_gt, int num_levels = 40);
+
+// The recall sweep of both evaluators (whole-set and streamed): `pass(k)` runs the CLEAR-MOT pass
+// at thresholds[k] / levels[k]; fills res.curve, num_levels and the sAMOTA / AMOTA / AMOTP means
+// over `num_levels`, and returns the threshold of the best MOTA (-10000 when none beats 0).
+double summarise_recall_sweep(const std::vector<double>& thresholds, const std::vector<double>& levels,
+                              int num_levels, const std::function<ClearMotRun(std::size_t k)>& pass,
+                              ClearMotResult& res);
 
 }  // namespace nova

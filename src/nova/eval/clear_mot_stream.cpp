@@ -154,25 +154,9 @@ ClearMotResult ClearMotStream::finish() {
   }
   spill_.reset();
 
-  double best_mota = 0, best_threshold = -10000;
-  double sum_smota = 0, sum_mota = 0, sum_motp = 0;
-  for (size_t k = 0; k < thresholds.size(); ++k) {
-    const ClearMotRun r = finish_clear_mot_pass(sweep[k], thresholds[k], levels[k]);
-    sum_smota += r.smota;
-    sum_mota += r.mota;
-    sum_motp += r.motp;
-    res.curve.push_back({levels[k], thresholds[k], r.recall, r.smota, r.mota, r.motp, r.precision, r.f1, r.fp, r.fn,
-                         r.ids});
-    if (r.mota > best_mota) {
-      best_threshold = thresholds[k];
-      best_mota = r.mota;
-    }
-  }
-  res.num_levels = static_cast<int>(thresholds.size());
-  const double denom = static_cast<double>(opt_.num_levels);
-  res.samota = sum_smota / denom;
-  res.amota = sum_mota / denom;
-  res.amotp = sum_motp / denom;
+  const double best_threshold = summarise_recall_sweep(
+      thresholds, levels, opt_.num_levels,
+      [&](size_t k) { return finish_clear_mot_pass(sweep[k], thresholds[k], levels[k]); }, res);
 
   ClearMotPassTotals best;
   after_sweep->rewind();
