@@ -22,8 +22,8 @@
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head_lm.hpp"
-#include "nova/model/nova_head_scorer.hpp"
+#include "nova/model/nova_lm.hpp"
+#include "nova/model/nova_pair_scorer.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "nova/model/torch_util.hpp"
 

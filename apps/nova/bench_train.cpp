@@ -20,7 +20,7 @@
 #include "nova/core/error.hpp"
 #include "nova/data/dataset_format.hpp"
 #include "nova/data/preset.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "nova/train/sample_miner.hpp"

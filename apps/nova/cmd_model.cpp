@@ -11,7 +11,7 @@
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/tokenizer.hpp"
 

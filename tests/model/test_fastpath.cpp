@@ -11,8 +11,8 @@
 #include "nova/core/error.hpp"
 #include "nova/model/lora_adapter.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head_lm.hpp"
-#include "nova/model/nova_head_scorer.hpp"
+#include "nova/model/nova_lm.hpp"
+#include "nova/model/nova_pair_scorer.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
 
@@ -209,7 +209,7 @@ TEST(FastPath, TrackRelativeGeometryEqualsPerPairAndChangesTheScores) {
     NovaPairScorer s(m, kitti_split(), opt);
     EXPECT_LE(compare(s, f, &absolute), 1e-4);
   }
-  m->head->geometry_frame = GeometryFrame::TrackRelative;  // the scorer takes the frame from the model
+  m->geo->geometry_frame = GeometryFrame::TrackRelative;  // the scorer takes the frame from the model
   NovaPairScorer s(m, kitti_split(), opt);
   EXPECT_EQ(s.options().prompt.frame, GeometryFrame::TrackRelative);
   EXPECT_LE(compare(s, f, &relative), 1e-4);
@@ -240,4 +240,37 @@ TEST(FastPath, ANanModelIsAFatalErrorNamingTheModel) {
     EXPECT_EQ(std::string(e.what()), "models/broken: p(Yes) is NaN (the weights hold NaN or Inf?); refusing to score with it");
   }
   EXPECT_THROW(s.score_one(f.tracks[0], f.detections[0]), nova::FatalError);
+}
+
+// The model is shared read-only; each scorer's session is its own: a bf16 scorer and a scorer
+// with another batch layout on the same NovaLm leave a first scorer's p_yes bit-identical.
+TEST(PairScoringSession, ScorersSharingOneModelDoNotDisturbEachOther) {
+  auto m = tiny_model(7);
+  ScorerOptions opt;
+  opt.threads = 2;
+  NovaPairScorer first(m, kitti_split(), opt);
+  auto f = random_frame(17, 6, 7, 0.8);
+  std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
+  std::vector<float> before, after, other;
+  first.score_batch(hs, f.detections, f.pairs, before);
+
+  ScorerOptions opt16 = opt;
+  opt16.bf16 = true;
+  opt16.max_candidates_per_row = 1;
+  NovaPairScorer second(m, kitti_split(), opt16);
+  auto g = random_frame(18, 4, 5, 0.9);  // another frame: other histories, other candidate cache
+  std::vector<std::span<const Detection>> hg(g.tracks.begin(), g.tracks.end());
+  second.score_batch(hg, g.detections, g.pairs, other);
+
+  first.score_batch(hs, f.detections, f.pairs, after);
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(before[i], after[i]) << "pair " << i;
+  EXPECT_EQ(first.counters().pairs, static_cast<long long>(2 * f.pairs.size())) << "counters are per scorer";
+  EXPECT_EQ(second.counters().pairs, static_cast<long long>(g.pairs.size()));
+}
+
+TEST(PairScoringSession, AModelInTrainingModeIsRefused) {
+  auto m = tiny_model(8);
+  m->lm->train();
+  EXPECT_THROW(NovaPairScorer(m, kitti_split(), ScorerOptions{}), Error);
 }

@@ -12,8 +12,8 @@
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/data/preset.hpp"
-#include "nova/model/nova_head_lm.hpp"
-#include "nova/model/nova_head_scorer.hpp"
+#include "nova/model/nova_lm.hpp"
+#include "nova/model/nova_pair_scorer.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/torch_util.hpp"
 #include "nova/train/distributed.hpp"
@@ -85,7 +85,7 @@ std::vector<PairSample> first_samples(const SampleMiner& m, size_t n, int epoch 
 std::map<std::string, torch::Tensor> gradients(model::NovaLm& m, const std::vector<PairSample>& batch,
                                                DataParallel* dp) {
   for (auto& p : m.lm->parameters()) p.mutable_grad() = torch::Tensor();
-  for (auto& p : m.head->parameters()) p.mutable_grad() = torch::Tensor();
+  for (auto& p : m.geo->parameters()) p.mutable_grad() = torch::Tensor();
   const PairLoss out = pair_loss(m, make_prompt_batch(m, batch, kitti_split(), model::PromptOptions{}), 1.0, false);
   out.loss.backward();
   std::vector<torch::Tensor> params;
@@ -94,7 +94,7 @@ std::map<std::string, torch::Tensor> gradients(model::NovaLm& m, const std::vect
     names.push_back("lm." + p.key());
     params.push_back(p.value());
   }
-  for (auto& p : m.head->named_parameters()) {
+  for (auto& p : m.geo->named_parameters()) {
     names.push_back("head." + p.key());
     params.push_back(p.value());
   }
@@ -256,7 +256,7 @@ TEST(Trainer, ResumeEndsAtTheSameWeightsAsAnUninterruptedRun) {
     if (name.rfind("exp_avg", 0) == 0) EXPECT_TRUE(torch::equal(t, ob2.at(name))) << name;
   // Weights did change from the initial model (the comparison is not trivially equal).
   auto init = model::NovaLm::load(tiny_model_dir());
-  EXPECT_FALSE(torch::equal(init->head->named_parameters()["geo_encoder.mlp.0.weight"],
+  EXPECT_FALSE(torch::equal(init->geo->named_parameters()["geo_encoder.mlp.0.weight"],
                             wa.at("head.geo_encoder.mlp.0.weight")));
 }
 

@@ -7,7 +7,7 @@
 #include "nova/core/error.hpp"
 #include "nova/model/bpe_trainer.hpp"
 #include "nova/model/checkpoint.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 #include "nova/model/tokenizer.hpp"
 
@@ -112,7 +112,7 @@ std::shared_ptr<NovaLm> make_random_nova_lm(const Qwen2Config& cfg, std::shared_
                                             const InitOptions& init) {
   torch::manual_seed(init.seed);
   Qwen2ForCausalLM lm(cfg);
-  NovaHead head(cfg.hidden_size);
+  GeoComponents head(cfg.hidden_size);
   torch::NoGradGuard ng;
   auto fill = [&](torch::nn::Module& m) {
     for (auto& item : m.named_parameters(true)) {
@@ -133,7 +133,7 @@ void write_model_dir(NovaLm& m, const std::string& dir, DType dtype) {
   fs::create_directories(dir);
   save_qwen2(m.lm, dir, dtype);
   m.tokenizer->save((fs::path(dir) / "tokenizer.json").string());
-  save_nova_head(m.head, (fs::path(dir) / kGeoComponentsFile).string());
+  save_geo_components(m.geo, (fs::path(dir) / kGeoComponentsFile).string());
 }
 
 }  // namespace nova::model

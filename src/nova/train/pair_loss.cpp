@@ -98,7 +98,7 @@ PairLoss pair_loss(model::NovaLm& m, const PromptBatch& b, double quality_weight
   if (b.slot_index.numel() > 0) {
     {
       AutocastPaused fp32;
-      enc = m.head->encode(b.features);  // [S, d] f32
+      enc = m.geo->encode(b.features);  // [S, d] f32
     }
     e = e.reshape({B * T, d}).index_copy(0, b.slot_index, enc.to(e.scalar_type())).view({B, T, d});
   }
@@ -117,7 +117,7 @@ PairLoss pair_loss(model::NovaLm& m, const PromptBatch& b, double quality_weight
   out.p_yes = torch::softmax(logits.detach().index_select(1, no_yes), 1).select(1, 1);
   if (enc.defined() && (b.candidate_slot >= 0).all().item<bool>()) {
     AutocastPaused fp32;
-    auto q = m.head->quality(enc.index_select(0, b.candidate_slot)).to(torch::kFloat32).view({B});
+    auto q = m.geo->quality(enc.index_select(0, b.candidate_slot)).to(torch::kFloat32).view({B});
     out.mse = torch::mse_loss(q, b.iou_target);
   } else {
     out.mse = torch::zeros({}, torch::kFloat32);

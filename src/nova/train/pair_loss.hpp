@@ -10,7 +10,7 @@
 #include <torch/torch.h>
 
 #include "nova/data/class_split.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 #include "nova/train/pair_sample.hpp"
 

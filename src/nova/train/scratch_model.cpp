@@ -5,8 +5,8 @@
 #include "nova/core/error.hpp"
 #include "nova/model/bpe_trainer.hpp"
 #include "nova/model/checkpoint.hpp"
-#include "nova/model/nova_head.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/geo_components.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 
 namespace nova::train {
@@ -42,7 +42,7 @@ void write_scratch_model(const std::string& dir, const ScratchArch& arch, const 
         p.value().normal_(0.0, 0.02);
     }
   }
-  model::NovaHead head(c.hidden_size);
+  model::GeoComponents head(c.hidden_size);
   // Build through from_parts so the special ids are checked before anything is written.
   auto m = model::NovaLm::from_parts(lm, head, std::make_shared<Tokenizer>(tok), dir);
   std::error_code ec;
@@ -50,7 +50,7 @@ void write_scratch_model(const std::string& dir, const ScratchArch& arch, const 
   if (ec) throw Error(dir + ": cannot create: " + ec.message());
   model::save_qwen2(m->lm, dir);
   m->tokenizer->save(dir + "/tokenizer.json");
-  model::save_nova_head(m->head, dir + "/" + model::kGeoComponentsFile);
+  model::save_geo_components(m->geo, dir + "/" + model::kGeoComponentsFile);
 }
 
 }  // namespace nova::train

@@ -9,7 +9,7 @@
 #include "nova/model/checkpoint.hpp"
 #include "nova/model/hf_config.hpp"
 #include "nova/model/lora_adapter.hpp"
-#include "nova/model/nova_head.hpp"
+#include "nova/model/geo_components.hpp"
 #include "nova/model/torch_util.hpp"
 #include "nova/train/adamw.hpp"
 #include "nova/train/lr_schedule.hpp"
@@ -54,7 +54,7 @@ std::vector<AdamWGroup> parameter_groups(model::NovaLm& m, TrainMethod method, c
       lm.params.push_back(p.value());
     }
   }
-  for (auto& p : m.head->named_parameters()) {
+  for (auto& p : m.geo->named_parameters()) {
     p.value().set_requires_grad(true);
     AdamWGroup& g = p.key().rfind("geo_encoder.", 0) == 0 ? enc : head;
     g.names.push_back("head." + p.key());
@@ -76,7 +76,7 @@ void export_model(const std::string& out_dir, model::NovaLm& m, TrainMethod meth
   model::save_parameters(*m.lm, (tmp / "model.safetensors").string(), DType::F32, {{"format", "pt"}},
                          [](const std::string& n) { return !is_lora_name(n); });
   m.tokenizer->save((tmp / "tokenizer.json").string());
-  model::save_nova_head(m.head, (tmp / model::kGeoComponentsFile).string());
+  model::save_geo_components(m.geo, (tmp / model::kGeoComponentsFile).string());
   if (method == TrainMethod::Lora) model::save_lora_adapter(m.lm, lc, tmp.string());
   write_file_atomic((tmp / "training.json").string(), summary.dump(2) + "\n");
   for (const auto& entry : fs::directory_iterator(tmp)) {
@@ -97,7 +97,7 @@ ValidationResult validate(model::NovaLm& m, const SampleMiner* miner, long max_p
   if (!miner || miner->num_anchors() == 0 || max_pairs == 0) return r;
   torch::NoGradGuard ng;
   m.lm->eval();
-  m.head->eval();
+  m.geo->eval();
   // A fixed, seeded sample of the dev anchors (epoch 0's order), the same every epoch.
   const auto order = miner->epoch_order(0, true);
   const size_t n = std::min<size_t>(order.size(), static_cast<size_t>(max_pairs));
@@ -114,7 +114,7 @@ ValidationResult validate(model::NovaLm& m, const SampleMiner* miner, long max_p
     }
   }
   m.lm->train();
-  m.head->train();
+  m.geo->train();
   r.pairs = static_cast<long>(n);
   r.accuracy = pair_accuracy(scores, labels, 0.5);
   r.auc = roc_auc(scores, labels);
@@ -158,7 +158,7 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
   const model::LoraConfig lc = lora_config(config, options.init_dir);
   if (options.method == TrainMethod::Lora) model::attach_lora(m->lm, lc);
   m->lm->train();
-  m->head->train();
+  m->geo->train();
   AdamW opt(parameter_groups(*m, options.method, oc), oc.beta1, oc.beta2, oc.eps, oc.weight_decay);
   DataParallel dp(env);
   dp.broadcast_from_rank0(opt.all_params());
@@ -167,10 +167,10 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
   popt.history_length = config.mining.history_length;
   popt.hybrid = config.mining.hybrid_prompting;
   popt.frame = config.mining.geometry_frame;
-  if (m->head->geometry_frame != popt.frame && m->head->geometry_frame != model::GeometryFrame::Absolute)
-    throw Error(options.init_dir + ": model was trained with geometry frame " + model::to_string(m->head->geometry_frame) +
+  if (m->geo->geometry_frame != popt.frame && m->geo->geometry_frame != model::GeometryFrame::Absolute)
+    throw Error(options.init_dir + ": model was trained with geometry frame " + model::to_string(m->geo->geometry_frame) +
                 ", the preset asks for " + model::to_string(popt.frame) + " (train.geometry_frame)");
-  m->head->geometry_frame = popt.frame;  // saved with the model's geo_components
+  m->geo->geometry_frame = popt.frame;  // saved with the model's geo_components
 
   nlohmann::json cfg_json = train_config_json(config, options.method);
   cfg_json["init"] = options.init_label.empty() ? options.init_dir : options.init_label;

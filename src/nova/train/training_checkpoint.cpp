@@ -65,7 +65,7 @@ void save_checkpoint(const std::string& out_dir, const CheckpointState& state, m
     names.push_back(name);
   };
   for (const auto& p : m.lm->named_parameters()) add("lm." + p.key(), p.value());
-  for (const auto& p : m.head->named_parameters()) add("head." + p.key(), p.value());
+  for (const auto& p : m.geo->named_parameters()) add("head." + p.key(), p.value());
   auto to_write = [&](size_t first) {
     std::vector<TensorToWrite> out;
     for (size_t i = first; i < keep.size(); ++i)
@@ -145,7 +145,7 @@ CheckpointState load_checkpoint(const std::string& out_dir, const nlohmann::json
   lo.key_prefix = "lm.";
   model::load_parameters(*m.lm, {wpath}, lo);
   lo.key_prefix = "head.";
-  model::load_parameters(*m.head, {wpath}, lo);
+  model::load_parameters(*m.geo, {wpath}, lo);
 
   const std::string opath = (dir / "optimizer.safetensors").string();
   const SafetensorsFile f = SafetensorsFile::open(opath);

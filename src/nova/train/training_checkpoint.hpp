@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/train/adamw.hpp"
 
 namespace nova::train {

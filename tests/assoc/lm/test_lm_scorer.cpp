@@ -10,7 +10,7 @@
 #include "nova/assoc/lm/lm_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
 

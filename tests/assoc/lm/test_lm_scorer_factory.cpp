@@ -14,7 +14,7 @@
 #include "nova/assoc/lm/lm_scorer_factory.hpp"
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 
 using namespace nova;
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "nova/model/nova_head_scorer.hpp"
+#include "nova/model/nova_pair_scorer.hpp"
 #include "nova/track/pair_scorer.hpp"
 
 namespace nova {

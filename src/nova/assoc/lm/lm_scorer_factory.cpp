@@ -13,7 +13,7 @@
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 
 namespace nova {
@@ -61,8 +61,8 @@ void check_model_geometry_frame(const nova::model::NovaLm& m, const std::string&
   const YAML::Node train = preset.section("train");
   if (!train || !train.IsMap() || !train["geometry_frame"] || !train["geometry_frame"].IsScalar()) return;
   const auto want = nova::model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset.path + ": train.geometry_frame");
-  if (want != m.head->geometry_frame)
-    throw nova::Error("model " + model_dir + " uses the " + nova::model::to_string(m.head->geometry_frame) +
+  if (want != m.geo->geometry_frame)
+    throw nova::Error("model " + model_dir + " uses the " + nova::model::to_string(m.geo->geometry_frame) +
                       " geometry frame, but " + preset.path + " says train.geometry_frame: " +
                       nova::model::to_string(want));
 }

@@ -1,5 +1,7 @@
 #pragma once
-// p_yes for (track history, candidate) pairs with a loaded NovaLm (docs/design.md §1.2, §2.1).
+// NovaPairScorer — p_yes for (track history, candidate) pairs with a loaded NovaLm (docs/design.md
+// §1.2, §2.1). It shares the model read-only and keeps what its calls change in a
+// PairScoringSession (pair_scoring_session.hpp): the cached header KV and the reused buffers.
 // Two paths that must agree to float tolerance (a test):
 //  * score_one — the reference: one prompt per pair, a plain causal forward, full LM head.
 //  * score_batch — the fast path: every pair of a call in as few forwards as the token budget
@@ -8,7 +10,8 @@
 //    [history | candidate 1 | candidate 2 | …] with a block attention mask (a candidate sees the
 //    header, its track's history and itself, causally) and candidate positions continuing right
 //    after the history, exactly where they sit in the one-pair prompt. Only the ` Yes` / ` No`
-//    rows of the LM head are evaluated.
+//    rows of the LM head are evaluated. The batch layout is planned as plain data first
+//    (batch_plan.hpp), then each planned forward is filled and run.
 // Torch-free header (pimpl) so the tracker glue and the CLI stay light to compile.
 #include <memory>
 #include <span>
@@ -40,7 +43,7 @@ struct ScorerCounters {
 
 class NovaPairScorer {
  public:
-  NovaPairScorer(std::shared_ptr<NovaLm> model, ClassSplit split, ScorerOptions options = {});
+  NovaPairScorer(std::shared_ptr<const NovaLm> model, ClassSplit split, ScorerOptions options = {});
   ~NovaPairScorer();
   NovaPairScorer(const NovaPairScorer&) = delete;
   NovaPairScorer& operator=(const NovaPairScorer&) = delete;

@@ -1,4 +1,4 @@
-#include "nova/model/nova_head_lm.hpp"
+#include "nova/model/nova_lm.hpp"
 
 #include <filesystem>
 
@@ -10,11 +10,11 @@
 namespace nova::model {
 namespace fs = std::filesystem;
 
-std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, NovaHead head, std::shared_ptr<Tokenizer> tok,
+std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, GeoComponents geo, std::shared_ptr<Tokenizer> tok,
                                            const std::string& where) {
   auto m = std::make_shared<NovaLm>();
   m->lm = lm;
-  m->head = head;
+  m->geo = geo;
   m->tokenizer = tok;
   // A stock Qwen2.5 tokenizer lacks `<box>`; the method adds it as one special token (id 151665).
   if (!tok->token_id(kBoxToken)) tok->add_special_token(kBoxToken);
@@ -33,15 +33,15 @@ std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, NovaHead head, s
     if (id < 0 || id >= V)
       throw Error(where + ": tokenizer id " + std::to_string(id) + " is outside the model's vocabulary (" +
                   std::to_string(V) + ")");
-  if (head->d_model != lm->config.hidden_size)
-    throw Error(where + ": geometry encoder width " + std::to_string(head->d_model) + " != hidden_size " +
+  if (geo->d_model != lm->config.hidden_size)
+    throw Error(where + ": geometry encoder width " + std::to_string(geo->d_model) + " != hidden_size " +
                 std::to_string(lm->config.hidden_size));
   lm->eval();
-  head->eval();
+  geo->eval();
   return m;
 }
 
-Qwen2ForCausalLM NovaLm::bf16_decoder() {
+Qwen2ForCausalLM NovaLm::bf16_decoder() const {
   std::lock_guard<std::mutex> lock(bf16_mutex_);
   if (!bf16_) bf16_ = cast_decoder(lm, torch::kBFloat16);
   return bf16_;
@@ -55,15 +55,15 @@ std::shared_ptr<NovaLm> NovaLm::load(const std::string& model_dir, const std::st
     load_lora_adapter(lm, adapter_dir);
     merge_lora(lm);
   }
-  NovaHead head(lm->config.hidden_size);
+  GeoComponents geo_parts(lm->config.hidden_size);
   // A trained adapter carries its own encoder/head next to it; otherwise the model directory's.
   std::string geo = (fs::path(model_dir) / kGeoComponentsFile).string();
   if (!adapter_dir.empty() && fs::exists(fs::path(adapter_dir) / kGeoComponentsFile))
     geo = (fs::path(adapter_dir) / kGeoComponentsFile).string();
-  if (fs::exists(geo)) load_nova_head(head, geo);
+  if (fs::exists(geo)) load_geo_components(geo_parts, geo);
   else if (!allow_missing_geo) throw Error(geo + ": missing (the Geometry Encoder weights)");
   auto tok = std::make_shared<Tokenizer>(Tokenizer::from_file((fs::path(model_dir) / "tokenizer.json").string()));
-  auto m = from_parts(lm, head, tok, model_dir);
+  auto m = from_parts(lm, geo_parts, tok, model_dir);
   m->source = model_dir + (adapter_dir.empty() ? "" : " + adapter " + adapter_dir);
   return m;
 }

@@ -11,9 +11,9 @@
 #include "nova/core/error.hpp"
 #include "nova/model/checkpoint.hpp"
 #include "nova/model/model_init.hpp"
-#include "nova/model/nova_head.hpp"
-#include "nova/model/nova_head_lm.hpp"
-#include "nova/model/nova_head_scorer.hpp"
+#include "nova/model/geo_components.hpp"
+#include "nova/model/nova_lm.hpp"
+#include "nova/model/nova_pair_scorer.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
@@ -27,8 +27,8 @@ using nova::testing::kitti_split;
 
 }  // namespace
 
-TEST(NovaHead, ReleaseKeyNamesAndShapes) {
-  NovaHead head(24);
+TEST(GeoComponents, ReleaseKeyNamesAndShapes) {
+  GeoComponents head(24);
   std::map<std::string, std::vector<int64_t>> want = {
       {"geo_encoder.mlp.0.weight", {1024, 9}},  {"geo_encoder.mlp.0.bias", {1024}},
       {"geo_encoder.mlp.1.weight", {1024}},     {"geo_encoder.mlp.1.bias", {1024}},
@@ -41,9 +41,9 @@ TEST(NovaHead, ReleaseKeyNamesAndShapes) {
   EXPECT_EQ(got, want);
 }
 
-TEST(NovaHead, ForwardIsLinearLayerNormGeluStack) {
+TEST(GeoComponents, ForwardIsLinearLayerNormGeluStack) {
   torch::manual_seed(3);
-  NovaHead head(16);
+  GeoComponents head(16);
   torch::NoGradGuard ng;
   for (auto& p : head->named_parameters(true)) p.value().normal_(0, 0.1);
   auto x = torch::randn({5, 9});
@@ -64,17 +64,17 @@ TEST(NovaHead, ForwardIsLinearLayerNormGeluStack) {
   EXPECT_TRUE((got > 0).all().item<bool>() && (got < 1).all().item<bool>());
 }
 
-TEST(NovaHead, GeoComponentsRoundTripAndShapeErrors) {
+TEST(GeoComponents, GeoComponentsRoundTripAndShapeErrors) {
   torch::manual_seed(4);
-  NovaHead a(32), b(32), wrong(48);
+  GeoComponents a(32), b(32), wrong(48);
   const auto path = (fs::temp_directory_path() / ("nova_geo_" + std::to_string(::getpid()) + ".safetensors")).string();
-  save_nova_head(a, path);
-  load_nova_head(b, path);
+  save_geo_components(a, path);
+  load_geo_components(b, path);
   auto x = torch::randn({2, 9});
   torch::NoGradGuard ng;
   EXPECT_TRUE(torch::equal(a->encode(x), b->encode(x)));
   try {
-    load_nova_head(wrong, path);
+    load_geo_components(wrong, path);
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("geo_encoder.mlp.5.weight: shape [32, 1024] does not match the model's [48, 1024]"),
@@ -83,21 +83,21 @@ TEST(NovaHead, GeoComponentsRoundTripAndShapeErrors) {
   }
 }
 
-TEST(NovaHead, GeometryFrameTravelsInTheMetadata) {
-  NovaHead a(16), b(16);
+TEST(GeoComponents, GeometryFrameTravelsInTheMetadata) {
+  GeoComponents a(16), b(16);
   const auto path = (fs::temp_directory_path() / ("nova_geo_frame_" + std::to_string(::getpid()) + ".safetensors")).string();
   a->geometry_frame = GeometryFrame::TrackRelative;
-  save_nova_head(a, path);
+  save_geo_components(a, path);
   EXPECT_EQ(SafetensorsFile::open(path).metadata().at("nova.geometry_frame"), "track_relative");
-  load_nova_head(b, path);
+  load_geo_components(b, path);
   EXPECT_EQ(b->geometry_frame, GeometryFrame::TrackRelative);
   // A file without the key (the release's) is the absolute frame.
   save_parameters(*a, path, DType::F32, {{"format", "pt"}});
-  load_nova_head(b, path);
+  load_geo_components(b, path);
   EXPECT_EQ(b->geometry_frame, GeometryFrame::Absolute);
   save_parameters(*a, path, DType::F32, {{"format", "pt"}, {"nova.geometry_frame", "sideways"}});
   try {
-    load_nova_head(b, path);
+    load_geo_components(b, path);
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("nova.geometry_frame: unknown geometry frame 'sideways'"), std::string::npos)
@@ -106,7 +106,7 @@ TEST(NovaHead, GeometryFrameTravelsInTheMetadata) {
   fs::remove(path);
 }
 
-TEST(NovaHead, ModelDirectoryRoundTrip) {
+TEST(GeoComponents, ModelDirectoryRoundTrip) {
   auto split = kitti_split();
   auto tok = compact_prompt_tokenizer(split, 400);
   ASSERT_EQ(tok->encode(" Yes").size(), 1u);

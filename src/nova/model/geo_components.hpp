@@ -1,7 +1,7 @@
 #pragma once
-// The NOVA-specific parts around the decoder (docs/design.md §1.3): the Geometry Encoder and the
-// auxiliary quality head, stored together in geo_components.safetensors with the release's key
-// names: geo_encoder.mlp.{0,1,3,5}.{weight,bias}, score_head.{0,2}.{weight,bias}.
+// GeoComponents — the NOVA-specific parts around the decoder (docs/design.md §1.3): the Geometry
+// Encoder and the auxiliary quality head, stored together in geo_components.safetensors with the
+// release's key names: geo_encoder.mlp.{0,1,3,5}.{weight,bias}, score_head.{0,2}.{weight,bias}.
 #include <string>
 
 #include <torch/torch.h>
@@ -13,9 +13,9 @@ namespace nova::model {
 
 inline constexpr const char* kGeoComponentsFile = "geo_components.safetensors";
 
-class NovaHeadImpl : public torch::nn::Module {
+class GeoComponentsImpl : public torch::nn::Module {
  public:
-  explicit NovaHeadImpl(int64_t d_model);
+  explicit GeoComponentsImpl(int64_t d_model);
   torch::Tensor encode(const torch::Tensor& features);          // [N, 9] → [N, d]
   torch::Tensor quality(const torch::Tensor& box_embedding);    // [N, d] → [N] ∈ [0, 1]
   GeoEncoder geo_encoder{nullptr};
@@ -26,11 +26,11 @@ class NovaHeadImpl : public torch::nn::Module {
   // __metadata__["nova.geometry_frame"]; files without it (the release's) are Absolute.
   GeometryFrame geometry_frame = GeometryFrame::Absolute;
 };
-TORCH_MODULE(NovaHead);
+TORCH_MODULE(GeoComponents);
 
-// Reads geo_components.safetensors into `head` (every parameter must be present with its shape;
+// Reads geo_components.safetensors into `geo` (every parameter must be present with its shape;
 // f32/bf16/f16 accepted). Throws nova::Error "path: tensor: ..." otherwise.
-void load_nova_head(NovaHead& head, const std::string& path);
-void save_nova_head(NovaHead& head, const std::string& path);
+void load_geo_components(GeoComponents& geo, const std::string& path);
+void save_geo_components(GeoComponents& geo, const std::string& path);
 
 }  // namespace nova::model
