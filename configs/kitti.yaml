@@ -51,7 +51,7 @@ kinematic:
     warmup_output: true        # ... and every track while frame <= min_hits
     # Per class as AB3DMOT (Car min_hits 3, max_age 2→1; Pedestrian 1, 4→3; Cyclist 3, 4→3;
     # faithful copy: configs/kitti_ab3dmot.yaml) with these changes (why, and what each measured:
-    # docs/kinematic_tuning.md):
+    # docs/experiments/kinematic_tuning.md):
     # - car min_hits 2: a car seen twice is confirmed.
     # - pedestrian max_age 2: a constant-velocity guess of a ~0.6 m box rarely holds 3 frames.
     # - hit_bonus / hit_cap: the reported score grows with a track's hits, so that the protocol,
@@ -79,7 +79,7 @@ lm:
   # asked only about the pairs it accepts, and a clear "No" (p_yes < veto) makes a pair
   # infeasible. weight > 0 also lets p_yes re-rank accepted pairs (0 = veto only); veto_margin < 1
   # vetoes only where the kinematic margin is small (1 = everywhere); suppress_vetoed keeps a
-  # vetoed detection from starting a track. How these were chosen: docs/lm_tracking.md. Other LM
+  # vetoed detection from starting a track. How these were chosen: docs/experiments/lm_tracking.md. Other LM
   # settings: configs/kitti_nova_release.yaml (faithful: the LM alone, the release's tracker),
   # configs/kitti_lm_motion_gated.yaml (the LM alone inside constant-velocity distance gates).
   kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}

@@ -25,7 +25,7 @@ tracker:
   emit_lost: true
   lost_score: kept
   hit_bonus: 0.4             # ours: + 0.4 per hit, up to 10 hits, on the reported score, so a track with
-  hit_cap: 10                # more evidence ranks higher (0 = the release; docs/crossval.md)
+  hit_cap: 10                # more evidence ranks higher (0 = the release; docs/experiments/crossval.md)
   classes:
     truck: {gate: 8.0}
     bus: {gate: 8.0}
@@ -44,7 +44,7 @@ lm:
   max_candidates_per_row: 48
   # The LM refines the kinematic scorer (assoc/prior_fused_scorer.hpp): asked only about the pairs
   # the kinematic scorer accepts, a clear "No" (p_yes < veto) makes the pair infeasible.
-  # `tracker: {hit_credit: p_yes}` would credit each match's hit by its p_yes (docs/crossval.md).
+  # `tracker: {hit_credit: p_yes}` would credit each match's hit by its p_yes (docs/experiments/crossval.md).
   kinematic_prior: {weight: 0, veto: 0.2, veto_margin: 1, suppress_vetoed: false}
 
 # Training the open-vocabulary model on simulated scenes (nova simulate --preset

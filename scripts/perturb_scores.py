@@ -3,7 +3,7 @@
 [-1, 1], one draw per row), to measure how much the protocol's numbers depend on float rounding
 rather than on the tracker: at scale 1e-12 no two tracks change order, yet AB3DMOT's evaluator
 (nova eval --score-sum sequential) re-averages track means and drops the ones that drift
-(docs/lm_tracking.md).
+(docs/experiments/lm_tracking.md).
 
     python3 scripts/perturb_scores.py RESULTS_DIR OUT_DIR [--seed N] [--scale S]
     nova eval --protocol kitti --gt KITTI_DIR --results OUT_DIR

@@ -1,7 +1,7 @@
 // The faithful AB3DMOT preset (configs/kitti_ab3dmot.yaml) against the improved kinematic preset
 // (configs/kitti.yaml) on the shared KITTI train split (skipped when the data is absent): both
 // above sAMOTA floors (KITTI protocol, 3D IoU 0.25), and the improved one at least as good per
-// class. Numbers and the cross-validation behind them: docs/kinematic_tuning.md.
+// class. Numbers and the cross-validation behind them: docs/experiments/kinematic_tuning.md.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -54,7 +54,7 @@ TEST(KittiPresets, ImprovedKinematicPresetBeatsTheFaithfulAb3dmotOnePerClass) {
   EXPECT_GT(faithful.at("pedestrian"), 0.555);
   EXPECT_GT(faithful.at("cyclist"), 0.515);
   for (const char* c : {"car", "pedestrian", "cyclist"}) EXPECT_GE(improved.at(c), faithful.at(c)) << c;
-  // Improved measured: Car 89.64, Pedestrian 69.20, Cyclist 67.45 (docs/kinematic_tuning.md).
+  // Improved measured: Car 89.64, Pedestrian 69.20, Cyclist 67.45 (docs/experiments/kinematic_tuning.md).
   EXPECT_GT(improved.at("car"), 0.88);
   EXPECT_GT(improved.at("pedestrian"), 0.67);
   EXPECT_GT(improved.at("cyclist"), 0.65);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The bundled model (models/nova-tiny-kitti) tracks two dev sequences it was not trained on (0011:
 # cars, 0017: pedestrians + a cyclist) to the sAMOTA measured when it was committed, within a
-# small margin (docs/lm_tracking.md), with configs/kitti.yaml's default (the LM vetoing the
+# small margin (docs/experiments/lm_tracking.md), with configs/kitti.yaml's default (the LM vetoing the
 # kinematic scorer's pairs; at or above the kinematic scorer on every class there) and with
 # configs/kitti_lm_motion_gated.yaml; the faithful preset
 # (configs/kitti_nova_release.yaml) keeps the release's ungated settings.

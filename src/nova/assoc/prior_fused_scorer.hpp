@@ -18,7 +18,7 @@
 // re-ranks the prior's candidates, and only its veto takes a match away. Cells the prior rejects
 // stay as the prior scored them. Every p_refiner is also stated as the cell's confidence
 // (PairScores::confidence), so the tracker can credit a match by it (tracker hit_credit: p_yes). Everything a refiner's p_yes adds to the
-// motion prior is measured against the prior alone (docs/lm_tracking.md).
+// motion prior is measured against the prior alone (docs/experiments/lm_tracking.md).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,12 +34,12 @@ struct PriorFusion {
   double veto = 0;    // p_refiner below this makes the cell infeasible, in [0, 1]
   // The veto applies only where the prior's margin m = (p_prior − t) / (1 − t) is <= this, in
   // [0, 1]; 1 = everywhere. Where the prior is sure (boxes that overlap well) a "No" is more
-  // often wrong than right (docs/lm_tracking.md), and with weight 0 those cells are not even
+  // often wrong than right (docs/experiments/lm_tracking.md), and with weight 0 those cells are not even
   // asked about, which saves the LM's time.
   double veto_margin = 1;
   // A detection vetoed by some track this frame and left unmatched starts no track. Without it
   // a vetoed true continuation restarts its object under a new id (an IDS); with it the object
-  // waits a frame for its track (docs/lm_tracking.md).
+  // waits a frame for its track (docs/experiments/lm_tracking.md).
   bool suppress_vetoed = false;
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).

@@ -7,7 +7,7 @@
 // more and drop its own track at the threshold taken from it. Tracker outputs that rank tracks
 // identically then score differently: on the shared train sequences, scaling every kinematic score
 // by 1 + 1e-12·u moved car sAMOTA between 86.45 and 87.52 and pedestrian between 2.37 and 44.52
-// (docs/lm_tracking.md). Writing each track's mean, rounded to a dyadic step, into every row of
+// (docs/experiments/lm_tracking.md). Writing each track's mean, rounded to a dyadic step, into every row of
 // the track makes the re-averaging exact, so the protocol sees what the tracker ranked, on any
 // Python. This is an offline rewrite of a finished sequence: an online consumer wants
 // `output_score: frame`, the score each frame reported.
