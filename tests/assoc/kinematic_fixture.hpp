@@ -1,6 +1,6 @@
 #pragma once
-// Hand-made scenes for the kinematic-scorer tests: a KITTI-sized car (or a pedestrian-sized box for
-// any other label), a frame, the preset's KITTI affinities, and AB3DMOT-style tracker settings.
+// Hand-made scenes for the kinematic-scorer tests: detections and frames from detection_fixture.hpp
+// (KITTI-sized boxes), the preset's KITTI affinities, and AB3DMOT-style tracker settings.
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,23 +10,9 @@
 #include "nova/assoc/kinematic_config.hpp"
 #include "nova/data/detection.hpp"
 #include "nova/track/tracker_config.hpp"
+#include "detection_fixture.hpp"  // det(), frame()
 
 namespace nova::testing {
-
-inline Detection det(double x, double y, const std::string& label = "car", double yaw = 0, double score = 5.0) {
-  Detection d;
-  d.box = label == "car" ? Box3D{x, y, -0.8, 4.2, 1.8, 1.6, yaw} : Box3D{x, y, -0.8, 0.8, 0.6, 1.7, yaw};
-  d.label = label;
-  d.score = score;
-  return d;
-}
-
-inline Frame frame(int i, std::vector<Detection> d) {
-  Frame f;
-  f.index = i;
-  f.detections = std::move(d);
-  return f;
-}
 
 // configs/kitti.yaml's kinematic affinities (p thresholds: car 0.4, pedestrian 0.3, cyclist 0.96).
 inline KinematicConfig kitti_like() {

@@ -66,7 +66,7 @@ TEST(KinematicScorer, ScoresGatedPairsWithTheClassMetric) {
   TrackerConfig c = ab3dmot_tracker();
   Tracker t(c, s);
   t.begin_sequence("s");
-  t.step(frame(0, {det(10, 0, "car"), det(20, 5, "cyclist")}));
+  t.step(frame(0, {det().at(10, 0), det("cyclist").at(20, 5)}));
   // Frame 1: the car detection is 1 m ahead, the cyclist 1 m aside; velocities are still 0.
   std::vector<Track*> ptrs;
   std::vector<Track> copy = t.tracks();
@@ -74,7 +74,7 @@ TEST(KinematicScorer, ScoresGatedPairsWithTheClassMetric) {
     tr.predicted = tr.last.box;  // the constant-velocity prediction, with velocities still 0
     ptrs.push_back(&tr);
   }
-  std::vector<Detection> dets = {det(11, 0, "car"), det(20, 6, "cyclist")};
+  std::vector<Detection> dets = {det().at(11, 0), det("cyclist").at(20, 6)};
   std::vector<const Track*> cptrs(ptrs.begin(), ptrs.end());
   GateMask gate{2, 2, {1, 0, 0, 1}};
   PairScores ps;
@@ -82,7 +82,7 @@ TEST(KinematicScorer, ScoresGatedPairsWithTheClassMetric) {
   s.score(ScoreRequest{1, cptrs, dets, &gate}, ps);
   EXPECT_TRUE(ps.was_evaluated(0, 0));
   EXPECT_FALSE(ps.was_evaluated(0, 1));  // gated out: not scored
-  EXPECT_NEAR(ps.at(0, 0), (giou_3d(det(10, 0).box, det(11, 0).box) + 1) / 2, 1e-6);
+  EXPECT_NEAR(ps.at(0, 0), (giou_3d(det().at(10, 0).get().box, det().at(11, 0).get().box) + 1) / 2, 1e-6);
   EXPECT_NEAR(ps.at(1, 1), 1.0 - 1.0 / 50.0, 1e-6);
   EXPECT_DOUBLE_EQ(*s.yes_threshold("cyclist"), 0.96);
 }
@@ -93,12 +93,12 @@ TEST(KinematicScorer, PredictionCarriesAFastCarThroughAMissedFrame) {
   KinematicScorer s(kitti_like());
   Tracker t(ab3dmot_tracker(), s);
   t.begin_sequence("s");
-  for (int f = 0; f < 8; ++f) t.step(frame(f, {det(4.0 * f, 0)}));
+  for (int f = 0; f < 8; ++f) t.step(frame(f, {det().at(4.0 * f, 0)}));
   t.step(frame(8, {}));
-  const auto out = t.step(frame(9, {det(36.0, 0)}));
+  const auto out = t.step(frame(9, {det().at(36.0, 0)}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
-  EXPECT_LT(giou_3d(det(28.0, 0).box, det(36.0, 0).box), -0.2);  // the premise
+  EXPECT_LT(giou_3d(det().at(28.0, 0).get().box, det().at(36.0, 0).get().box), -0.2);  // the premise
   EXPECT_NEAR(t.motion().filter(t.tracks()[0]).velocity(0), 4.0, 0.15);
   // The reported box is the filter state, close to the detection.
   EXPECT_NEAR(out[0].det.box.x, 36.0, 0.3);
@@ -110,7 +110,7 @@ TEST(KinematicScorer, LostTracksReportThePrediction) {
   c.defaults.emit_lost = true;
   Tracker t(c, s);
   t.begin_sequence("s");
-  for (int f = 0; f < 8; ++f) t.step(frame(f, {det(2.0 * f, 0)}));
+  for (int f = 0; f < 8; ++f) t.step(frame(f, {det().at(2.0 * f, 0)}));
   const auto out = t.step(frame(8, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].det.box.x, 16.0, 0.2);  // predicted, not the last detection at 14
@@ -122,7 +122,7 @@ TEST(KinematicScorer, OrientationFlipsDoNotTurnTheTrack) {
   KinematicScorer s(kitti_like());
   Tracker t(ab3dmot_tracker(), s);
   t.begin_sequence("s");
-  for (int f = 0; f < 10; ++f) t.step(frame(f, {det(0.5 * f, 0, "car", (f % 2) ? 0.3 + pi : 0.3)}));
+  for (int f = 0; f < 10; ++f) t.step(frame(f, {det().at(0.5 * f, 0).yaw((f % 2) ? 0.3 + pi : 0.3)}));
   ASSERT_EQ(t.tracks().size(), 1u);
   const double yaw = t.motion().filter(t.tracks()[0]).box().yaw;
   // The state stays at 0.3 or 0.3 ± π (never averaged to something in between).
@@ -135,18 +135,18 @@ TEST(KinematicScorer, PerClassThresholds) {
   KinematicScorer s(kitti_like());
   Tracker t(ab3dmot_tracker(), s);
   t.begin_sequence("s");
-  t.step(frame(0, {det(0, 0, "car"), det(0, 20, "pedestrian")}));
+  t.step(frame(0, {det().at(0, 0), det("pedestrian").at(0, 20)}));
   // Aligned boxes of length l, d apart: GIoU = −(d − l)/(d + l). Car l = 4.2, d = 7.8 → −0.3;
   // pedestrian l = 0.8, d = 1.5 → −0.304.
-  const double g_car = giou_3d(det(0, 0).box, det(7.8, 0).box);
-  const double g_ped = giou_3d(det(0, 20, "pedestrian").box, det(1.5, 20, "pedestrian").box);
+  const double g_car = giou_3d(det().at(0, 0).get().box, det().at(7.8, 0).get().box);
+  const double g_ped = giou_3d(det("pedestrian").at(0, 20).get().box, det("pedestrian").at(1.5, 20).get().box);
   EXPECT_NEAR(g_car, -0.3, 1e-9);
   EXPECT_NEAR(g_ped, -0.7 / 2.3, 1e-9);
   ASSERT_LT(g_car, -0.2);
   ASSERT_GT(g_car, -0.4);
   ASSERT_LT(g_ped, -0.2);
   ASSERT_GT(g_ped, -0.4);
-  const auto out = t.step(frame(1, {det(7.8, 0, "car"), det(1.5, 20, "pedestrian")}));
+  const auto out = t.step(frame(1, {det().at(7.8, 0), det("pedestrian").at(1.5, 20)}));
   std::map<std::string, int> id_of;
   for (const auto& o : out) id_of[o.det.label] = o.track_id;
   EXPECT_EQ(id_of["pedestrian"], 2);  // continued
@@ -268,13 +268,13 @@ classes:
   c.motion = kc.motion;  // what the scorer's factory does (scorer_registry.cpp)
   Tracker t(c, s);
   t.begin_sequence("s");
-  t.step(frame(0, {det(5, 0, "pedestrian")}));
+  t.step(frame(0, {det("pedestrian").at(5, 0)}));
   t.step(frame(1, {}));  // a miss: one predict, no update
   // The birth filter carries the class noise: after one predict, P[x][x] = 10 + 1e4 + q = 10012.
   std::vector<Track> copy = t.tracks();
   EXPECT_DOUBLE_EQ(t.motion().filter(copy[0]).covariance()[0], 10.0 + 1e4 + 2.0);
   // (3, 4) m away in BEV and 3 m higher: BEV distance 5 m → p = 1 − 5/50 = 0.9 (3D would be √34).
-  Detection d = det(8, 4, "pedestrian");
+  Detection d = det("pedestrian").at(8, 4);
   d.box.z += 3;
   std::vector<Detection> dets = {d};
   std::vector<const Track*> cptrs = {&copy[0]};

@@ -36,9 +36,9 @@ Sequence crossing_scene() {
       g.track_id = id;
       g.type = "Car";
       g.label = "car";
-      g.box = det(x, y).box;
+      g.box = det().at(x, y).get().box;
       gt.push_back(g);
-      Detection d = det(x, y);
+      Detection d = det().at(x, y);
       d.frame = i;
       f.detections.push_back(d);
     };
@@ -85,7 +85,7 @@ TEST(OracleScorer, UntiedDetectionsNeverContinueATrack) {
   Tracker t(nova::testing::ab3dmot_tracker(), oracle);
   t.begin_sequence("s");
   for (int i = 0; i < 4; ++i) {
-    Detection d = det(10 + 0.1 * i, 0);  // gt_id -1: clutter
+    Detection d = det().at(10 + 0.1 * i, 0);  // gt_id -1: clutter
     t.step(nova::testing::frame(i, {d}));
   }
   EXPECT_EQ(t.run_stats().matches, 0);
@@ -108,7 +108,7 @@ TEST(ChangedAssociations, CountsMatchesTheRefinerMadeOrRefusedAgainstThePrior) {
     PriorFusedScorer f(std::make_unique<KinematicScorer>(kitti_like()), std::move(refiner), PriorFusion{0, 0.5});
     Tracker t(nova::testing::ab3dmot_tracker(), f);
     t.begin_sequence("s");
-    for (int i = 0; i < 5; ++i) t.step(nova::testing::frame(i, {det(10 + 0.5 * i, 0), det(30 + 0.5 * i, 5)}));
+    for (int i = 0; i < 5; ++i) t.step(nova::testing::frame(i, {det().at(10 + 0.5 * i, 0), det().at(30 + 0.5 * i, 5)}));
     return t.run_stats();
   };
   const RunStats agree = run(0.9);  // above the veto: the prior's matches stand
@@ -122,7 +122,7 @@ TEST(ChangedAssociations, CountsMatchesTheRefinerMadeOrRefusedAgainstThePrior) {
   KinematicScorer plain(kitti_like());
   Tracker t(nova::testing::ab3dmot_tracker(), plain);
   t.begin_sequence("s");
-  t.step(nova::testing::frame(0, {det(10, 0)}));
-  t.step(nova::testing::frame(1, {det(10.5, 0)}));
+  t.step(nova::testing::frame(0, {det().at(10, 0)}));
+  t.step(nova::testing::frame(1, {det().at(10.5, 0)}));
   EXPECT_EQ(changed_associations_line("kinematic", t.run_stats()), "");  // no reference kept
 }

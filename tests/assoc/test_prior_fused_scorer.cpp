@@ -54,10 +54,10 @@ std::vector<Frame> scene() {
   for (int i = 0; i < 12; ++i) {
     std::vector<Detection> d;
     const double a = 10 + 1.2 * i, b = 12 + 1.0 * i;
-    d.push_back(det(a, 0.3 * i));
-    if (i != 5) d.push_back(det(b, 4.0 - 0.3 * i));
-    if (i % 4 == 1) d.push_back(det(a + 2.5, 1.0 + 0.3 * i, "car", 0, 0.5));  // clutter near car 1
-    d.push_back(det(30 - 0.8 * i, -5, "cyclist"));
+    d.push_back(det().at(a, 0.3 * i));
+    if (i != 5) d.push_back(det().at(b, 4.0 - 0.3 * i));
+    if (i % 4 == 1) d.push_back(det().at(a + 2.5, 1.0 + 0.3 * i).score(0.5));  // clutter near car 1
+    d.push_back(det("cyclist").at(30 - 0.8 * i, -5));
     f.push_back(frame(i, std::move(d)));
   }
   return f;
@@ -115,7 +115,7 @@ TEST(PriorFusedScorer, StatesTheRefinersPYesAsConfidenceForHitCredit) {
   c.defaults.hit_credit = HitCredit::PYes;
   Tracker t(c, *f);
   t.begin_sequence("s");
-  for (int i = 0; i < 4; ++i) t.step(frame(i, {det(10 + 1.0 * i, 0)}));
+  for (int i = 0; i < 4; ++i) t.step(frame(i, {det().at(10 + 1.0 * i, 0)}));
   ASSERT_EQ(t.tracks().size(), 1u);
   EXPECT_EQ(t.tracks()[0].hits, 4);
   EXPECT_DOUBLE_EQ(t.tracks()[0].credited_hits, 1 + 3 * 0.25);
@@ -123,7 +123,7 @@ TEST(PriorFusedScorer, StatesTheRefinersPYesAsConfidenceForHitCredit) {
   auto g = fused([](int, double) { return 0.25; }, PriorFusion{0, 0});
   Tracker u(ab3dmot_tracker(), *g);
   u.begin_sequence("s");
-  for (int i = 0; i < 4; ++i) u.step(frame(i, {det(10 + 1.0 * i, 0)}));
+  for (int i = 0; i < 4; ++i) u.step(frame(i, {det().at(10 + 1.0 * i, 0)}));
   EXPECT_DOUBLE_EQ(u.tracks()[0].credited_hits, 4.0);
 }
 
@@ -133,11 +133,11 @@ TEST(PriorFusedScorer, RefinerIsAskedOnlyAboutCellsThePriorAccepts) {
   auto f = fused([](int, double) { return 0.9; }, PriorFusion{0.5, 0.1}, &asked);
   Tracker t(ab3dmot_tracker(), *f);
   t.begin_sequence("s");
-  t.step(frame(0, {det(10, 0), det(30, 0)}));
+  t.step(frame(0, {det().at(10, 0), det().at(30, 0)}));
   // Frame 1: car 1 (x 10) moves to 11 — GIoU high; the far box (x 45) is gated in by class but
   // GIoU ≈ −1 (p ≈ 0), below the prior's 0.4: never shown to the refiner.
   asked.clear();
-  t.step(frame(1, {det(11, 0), det(45, 0)}));
+  t.step(frame(1, {det().at(11, 0), det().at(45, 0)}));
   ASSERT_EQ(asked.size(), 1u);
   EXPECT_EQ(asked[0], (std::pair<int, int>{1, 0}));
   EXPECT_EQ(f->stats().refined, 1);
@@ -161,7 +161,7 @@ TEST(PriorFusedScorer, FusedValueIsTheShrunkMarginAndStaysAccepted) {
     t.id = 1;
     t.label = label;
     const Track* rows[] = {&t};
-    const Detection d = det(0, 0, label);
+    const Detection d = det(label).at(0, 0);
     GateMask g{1, 1, {1}};
     PairScores s;
     s.reset(1, 1);
@@ -184,7 +184,8 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
   // Car 1 at x 10 moving +1 m/frame; at frame 2 two boxes: A at 12 (the prior's pick, on the
   // prediction) and B at 12.6 (also accepted). The refiner believes B.
   auto frames = [] {
-    return std::vector<Frame>{frame(0, {det(10, 0)}), frame(1, {det(11, 0)}), frame(2, {det(12, 0), det(12.6, 0.3)})};
+    return std::vector<Frame>{frame(0, {det().at(10, 0)}), frame(1, {det().at(11, 0)}),
+                              frame(2, {det().at(12, 0), det().at(12.6, 0.3)})};
   };
   auto matched_x = [](PairScorer& s, const std::vector<Frame>& fr) {
     const auto out = run(s, fr);
@@ -255,7 +256,7 @@ TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
     t.id = 1;
     t.label = "car";
     const Track* rows[] = {&t};
-    const Detection d[] = {det(0, 0), det(1, 0)};
+    const Detection d[] = {det().at(0, 0), det().at(1, 0)};
     GateMask g{1, 2, {1, 1}};
     s.reset(1, 2);
     fused.score(ScoreRequest{0, rows, std::span<const Detection>(d, 2), &g}, s);

@@ -33,7 +33,7 @@ RandomFrame random_frame(uint32_t seed, int n_tracks, int n_dets, double keep) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   const std::vector<std::string> labels = {"car", "pedestrian", "cyclist", "van", "stroller"};
-  auto det = [&](int frame) {
+  auto random_det = [&](int frame) {  // any label, box and score
     Detection d;
     d.frame = frame;
     d.label = labels[rng() % labels.size()];
@@ -46,10 +46,10 @@ RandomFrame random_frame(uint32_t seed, int n_tracks, int n_dets, double keep) {
   for (int t = 0; t < n_tracks; ++t) {
     std::vector<Detection> h;
     const int len = static_cast<int>(rng() % 6);  // 0 = "(none)", > 3 = truncated to L
-    for (int k = 0; k < len; ++k) h.push_back(det(frame - len + k));
+    for (int k = 0; k < len; ++k) h.push_back(random_det(frame - len + k));
     f.tracks.push_back(h);
   }
-  for (int d = 0; d < n_dets; ++d) f.detections.push_back(det(frame));
+  for (int d = 0; d < n_dets; ++d) f.detections.push_back(random_det(frame));
   for (int t = 0; t < n_tracks; ++t)
     for (int d = 0; d < n_dets; ++d)
       if (u(rng) < keep) f.pairs.push_back({t, d});

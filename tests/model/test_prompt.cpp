@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "detection_fixture.hpp"
 #include "nova/core/error.hpp"
 
 #include "nova/model/prompt.hpp"
@@ -16,20 +17,16 @@ namespace {
 
 using nova::testing::kitti_split;
 
-Detection det(int frame, const std::string& label, double x = 1, double score = 0.9) {
-  Detection d;
-  d.frame = frame;
-  d.label = label;
-  d.box = Box3D{x, -2.0, 0.5, 4.0, 2.0, 1.5, 0.25};
-  d.score = score;
-  return d;
-}
+// The prompt tests' box (its numbers are in the expected texts): at (1, -2, 0.5), 4 × 2 × 1.5 m,
+// yaw 0.25, score 0.9.
+const nova::testing::DetectionMaker kBox =
+    nova::testing::det().at(1, -2, 0.5).size(4, 2, 1.5).yaw(0.25).score(0.9);
 
 }  // namespace
 
 TEST(Prompt, MatchesTheDesignTemplate) {
-  std::vector<Detection> hist = {det(3, "car"), det(4, "car"), det(5, "car")};
-  const std::string p = serialize_prompt(hist, det(6, "pedestrian"), kitti_split(), {});
+  std::vector<Detection> hist = {kBox.frame(3), kBox.frame(4), kBox.frame(5)};
+  const std::string p = serialize_prompt(hist, kBox.frame(6).label("pedestrian"), kitti_split(), {});
   EXPECT_EQ(p,
             "Task: 3D Association.\n"
             "History:\n"
@@ -43,20 +40,21 @@ TEST(Prompt, MatchesTheDesignTemplate) {
 }
 
 TEST(Prompt, EmptyHistoryIsNone) {
-  const std::string p = serialize_prompt({}, det(0, "cyclist"), kitti_split(), {});
+  const std::string p = serialize_prompt({}, kBox.frame(0).label("cyclist"), kitti_split(), {});
   EXPECT_EQ(p,
             "Task: 3D Association.\nHistory:\n(none)\nCandidate:\n"
             "<box> Role:candidate Class:cyclist Frame:0\nQuestion: Is this the same object?\nAnswer:");
-  EXPECT_EQ(prompt_box_features({}, det(0, "cyclist"), {}).size(), 1u);
+  EXPECT_EQ(prompt_box_features({}, kBox.frame(0).label("cyclist"), {}).size(), 1u);
 }
 
 TEST(Prompt, ShowsOnlyTheLastLOldestFirst) {
-  std::vector<Detection> hist = {det(1, "car"), det(2, "van"), det(3, "car"), det(4, "Person_sitting")};
+  std::vector<Detection> hist = {kBox.frame(1), kBox.frame(2).label("van"), kBox.frame(3),
+                                 kBox.frame(4).label("Person_sitting")};
   PromptOptions opt;
   opt.history_length = 2;
   const std::string s = history_section(hist, kitti_split(), opt);
   EXPECT_EQ(s, "<box> Role:history_0 Class:car Frame:3\n<box> Role:history_1 Class:Unknown Frame:4\nCandidate:\n");
-  EXPECT_EQ(prompt_box_features(hist, det(5, "car"), opt).size(), 3u);
+  EXPECT_EQ(prompt_box_features(hist, kBox.frame(5), opt).size(), 3u);
   // Fewer than L: all of them.
   opt.history_length = 3;
   EXPECT_EQ(shown_history(std::span<const Detection>(hist).first(2), opt).size(), 2u);
@@ -65,15 +63,16 @@ TEST(Prompt, ShowsOnlyTheLastLOldestFirst) {
 TEST(Prompt, HybridPromptingHidesNovelAndUnlistedLabels) {
   auto split = kitti_split();
   PromptOptions opt;
-  EXPECT_NE(candidate_section(det(1, "stroller"), split, opt).find("Class:Unknown"), std::string::npos);
-  EXPECT_NE(candidate_section(det(1, "Van"), split, opt).find("Class:car"), std::string::npos);  // alias
-  EXPECT_NE(candidate_section(det(1, "pedestrian"), split, opt).find("Class:Unknown"), std::string::npos);
+  EXPECT_NE(candidate_section(kBox.frame(1).label("stroller"), split, opt).find("Class:Unknown"), std::string::npos);
+  EXPECT_NE(candidate_section(kBox.frame(1).label("Van"), split, opt).find("Class:car"), std::string::npos);  // alias
+  EXPECT_NE(candidate_section(kBox.frame(1).label("pedestrian"), split, opt).find("Class:Unknown"), std::string::npos);
   opt.hybrid = false;
-  EXPECT_NE(candidate_section(det(1, "pedestrian"), split, opt).find("Class:pedestrian"), std::string::npos);
+  EXPECT_NE(candidate_section(kBox.frame(1).label("pedestrian"), split, opt).find("Class:pedestrian"),
+            std::string::npos);
 }
 
 TEST(Prompt, GeometryFeaturesInDesignOrder) {
-  Detection d = det(0, "car", 12.0, 0.75);
+  Detection d = kBox.frame(0).at(12.0, -2).score(0.75);
   auto f = box_features(d);
   const float expected[9] = {1.2f, -0.2f, 0.05f, 4.0f, 2.0f, 1.5f, 12.0f, 0.25f, 0.75f};
   for (int i = 0; i < 9; ++i) EXPECT_FLOAT_EQ(f[i], expected[i]) << i;
@@ -82,9 +81,10 @@ TEST(Prompt, GeometryFeaturesInDesignOrder) {
 TEST(Prompt, TrackRelativeFeaturesAreOffsetsFromTheNewestShownBox) {
   PromptOptions opt;
   opt.frame = GeometryFrame::TrackRelative;
-  std::vector<Detection> hist = {det(1, "car", 5.0), det(2, "car", 7.0), det(3, "car", 9.0), det(4, "car", 11.0)};
+  std::vector<Detection> hist = {kBox.frame(1).at(5.0, -2), kBox.frame(2).at(7.0, -2), kBox.frame(3).at(9.0, -2),
+                                 kBox.frame(4).at(11.0, -2)};
   hist[3].box.yaw = 3.0;
-  Detection cand = det(5, "car", 12.5, 0.6);
+  Detection cand = kBox.frame(5).at(12.5, -2).score(0.6);
   cand.box.y = -1.0;
   cand.box.yaw = -3.0;  // 0.28 rad from the anchor's 3.0 across the ±π seam
   const auto f = prompt_box_features(hist, cand, opt);
@@ -105,18 +105,18 @@ TEST(Prompt, TrackRelativeFeaturesAreOffsetsFromTheNewestShownBox) {
 TEST(Prompt, TextGeometryWritesNumbersInsteadOfBoxTokens) {
   PromptOptions opt;
   opt.geometry = GeometryMode::Text;
-  std::vector<Detection> hist = {det(3, "car")};
-  const std::string p = serialize_prompt(hist, det(4, "car", -3.456), kitti_split(), opt);
+  std::vector<Detection> hist = {kBox.frame(3)};
+  const std::string p = serialize_prompt(hist, kBox.frame(4).at(-3.456, -2), kitti_split(), opt);
   EXPECT_EQ(p.find("<box>"), std::string::npos);
   EXPECT_NE(p.find("Box:[1.00,-2.00,0.50,4.00,2.00,1.50,0.25,0.90] Role:history_0 Class:car Frame:3\n"),
             std::string::npos);
   EXPECT_NE(p.find("Box:[-3.46,-2.00,0.50,4.00,2.00,1.50,0.25,0.90] Role:candidate"), std::string::npos);
-  EXPECT_TRUE(prompt_box_features(hist, det(4, "car"), opt).empty());
+  EXPECT_TRUE(prompt_box_features(hist, kBox.frame(4), opt).empty());
 }
 
 TEST(Prompt, PiecesConcatenateToThePrompt) {
-  std::vector<Detection> hist = {det(7, "cyclist"), det(8, "cyclist")};
+  std::vector<Detection> hist = {kBox.frame(7).label("cyclist"), kBox.frame(8).label("cyclist")};
   auto split = kitti_split();
-  EXPECT_EQ(serialize_prompt(hist, det(9, "car"), split, {}),
-            prompt_header() + history_section(hist, split, {}) + candidate_section(det(9, "car"), split, {}));
+  EXPECT_EQ(serialize_prompt(hist, kBox.frame(9), split, {}),
+            prompt_header() + history_section(hist, split, {}) + candidate_section(kBox.frame(9), split, {}));
 }

@@ -13,25 +13,17 @@
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/track/tracker.hpp"
+#include "detection_fixture.hpp"
 
 using namespace nova;
+using nova::testing::DetectionMaker;
+using nova::testing::det;
+using nova::testing::frame;
 
 namespace {
 
-Detection det(double x, const std::string& label = "car", double score = 1.0, double y = 0) {
-  Detection d;
-  d.box = Box3D{x, y, 0, 4, 2, 1.5, 0};
-  d.label = label;
-  d.score = score;
-  return d;
-}
-
-Frame frame(int index, std::vector<Detection> dets) {
-  Frame f;
-  f.index = index;
-  f.detections = std::move(dets);
-  return f;
-}
+// The tracker tests' boxes: 4 × 2 × 1.5 m on the ground plane (z = 0), score 1.
+const DetectionMaker kBox = det().at(0, 0, 0).size(4, 2, 1.5).score(1.0);
 
 // p = max(0, 1 − d / 2 m) between the track's predicted box and the detection; optional table
 // override by (track id, detection index); optional failure at one frame. Records hook calls.
@@ -83,12 +75,12 @@ TEST(Tracker, BirthAndIdentityThroughAOneFrameMiss) {
   TestScorer s;
   Tracker t(base_config(), s);
   t.begin_sequence("seq");
-  EXPECT_EQ(ids(t.step(frame(0, {det(0.0)}))), std::vector<int>{1});
-  EXPECT_EQ(ids(t.step(frame(1, {det(0.3)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(0, {kBox.at(0.0, 0)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(1, {kBox.at(0.3, 0)}))), std::vector<int>{1});
   EXPECT_TRUE(t.step(frame(2, {})).empty());  // missed; lost tracks not emitted by default
   EXPECT_EQ(t.tracks().size(), 1u);
   EXPECT_EQ(t.tracks()[0].state, TrackState::Lost);
-  EXPECT_EQ(ids(t.step(frame(3, {det(0.6)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(3, {kBox.at(0.6, 0)}))), std::vector<int>{1});
   EXPECT_EQ(t.run_stats().births, 1);
   EXPECT_EQ(t.tracks()[0].hits, 3);
   EXPECT_EQ(t.tracks()[0].misses, 0);
@@ -101,10 +93,10 @@ TEST(Tracker, MinHitsKeepsTracksTentative) {
   c.defaults.min_hits = 3;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  EXPECT_TRUE(t.step(frame(0, {det(0)})).empty());
+  EXPECT_TRUE(t.step(frame(0, {kBox.at(0, 0)})).empty());
   EXPECT_EQ(t.tracks()[0].state, TrackState::Tentative);
-  EXPECT_TRUE(t.step(frame(1, {det(0.1)})).empty());
-  EXPECT_EQ(ids(t.step(frame(2, {det(0.2)}))), std::vector<int>{1});
+  EXPECT_TRUE(t.step(frame(1, {kBox.at(0.1, 0)})).empty());
+  EXPECT_EQ(ids(t.step(frame(2, {kBox.at(0.2, 0)}))), std::vector<int>{1});
   EXPECT_EQ(t.tracks()[0].state, TrackState::Active);
 }
 
@@ -115,11 +107,11 @@ TEST(Tracker, WarmupOutputReportsTentativeTracksDuringTheFirstMinHitsFrames) {
   c.warmup_output = true;  // AB3DMOT: frame_count <= min_hits
   Tracker t(c, s);
   t.begin_sequence("seq");
-  EXPECT_EQ(ids(t.step(frame(0, {det(0)}))), std::vector<int>{1});
-  EXPECT_EQ(ids(t.step(frame(1, {det(0.1), det(20)}))), (std::vector<int>{1, 2}));
-  EXPECT_EQ(ids(t.step(frame(2, {det(0.2), det(20.1)}))), (std::vector<int>{1, 2}));
+  EXPECT_EQ(ids(t.step(frame(0, {kBox.at(0, 0)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(1, {kBox.at(0.1, 0), kBox.at(20, 0)}))), (std::vector<int>{1, 2}));
+  EXPECT_EQ(ids(t.step(frame(2, {kBox.at(0.2, 0), kBox.at(20.1, 0)}))), (std::vector<int>{1, 2}));
   // Frame 4 (count 4 > min_hits): a newborn track is tentative again.
-  EXPECT_EQ(ids(t.step(frame(3, {det(0.3), det(20.2), det(40)}))), (std::vector<int>{1, 2}));
+  EXPECT_EQ(ids(t.step(frame(3, {kBox.at(0.3, 0), kBox.at(20.2, 0), kBox.at(40, 0)}))), (std::vector<int>{1, 2}));
 }
 
 TEST(Tracker, RemovedOnceMissesExceedMaxAge) {
@@ -128,7 +120,7 @@ TEST(Tracker, RemovedOnceMissesExceedMaxAge) {
   c.defaults.max_age = 2;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0)}));
+  t.step(frame(0, {kBox.at(0, 0)}));
   t.step(frame(1, {}));
   t.step(frame(2, {}));
   EXPECT_EQ(t.tracks().size(), 1u);  // misses 2 = max_age: still alive
@@ -136,7 +128,7 @@ TEST(Tracker, RemovedOnceMissesExceedMaxAge) {
   t.step(frame(3, {}));
   EXPECT_TRUE(t.tracks().empty());  // misses 3 > max_age
   EXPECT_EQ(t.last_frame_stats().removals, 1);
-  EXPECT_EQ(ids(t.step(frame(4, {det(0)}))), std::vector<int>{2});  // a fresh identity
+  EXPECT_EQ(ids(t.step(frame(4, {kBox.at(0, 0)}))), std::vector<int>{2});  // a fresh identity
 }
 
 TEST(Tracker, LostTracksEmittedWithConfiguredScore) {
@@ -147,7 +139,7 @@ TEST(Tracker, LostTracksEmittedWithConfiguredScore) {
   c.defaults.lost_score = 0.0;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0, "car", 0.8)}));
+  t.step(frame(0, {kBox.at(0, 0).score(0.8)}));
   auto out = t.step(frame(1, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
@@ -157,7 +149,7 @@ TEST(Tracker, LostTracksEmittedWithConfiguredScore) {
   c.defaults.lost_score.reset();  // "kept"
   Tracker t2(c, s);
   t2.begin_sequence("seq");
-  t2.step(frame(0, {det(0, "car", 0.8)}));
+  t2.step(frame(0, {kBox.at(0, 0).score(0.8)}));
   out = t2.step(frame(1, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(out[0].det.score, 0.8);
@@ -169,13 +161,13 @@ TEST(Tracker, ClassGateKeepsClassesApart) {
   c.class_gate = true;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0, "car")}));
-  EXPECT_EQ(ids(t.step(frame(1, {det(0.1, "pedestrian")}))), std::vector<int>{2});
+  t.step(frame(0, {kBox.at(0, 0)}));
+  EXPECT_EQ(ids(t.step(frame(1, {kBox.label("pedestrian").at(0.1, 0)}))), std::vector<int>{2});
   c.class_gate = false;
   Tracker open(c, s);
   open.begin_sequence("seq");
-  open.step(frame(0, {det(0, "car")}));
-  const auto out = open.step(frame(1, {det(0.1, "pedestrian")}));
+  open.step(frame(0, {kBox.at(0, 0)}));
+  const auto out = open.step(frame(1, {kBox.label("pedestrian").at(0.1, 0)}));
   EXPECT_EQ(ids(out), std::vector<int>{1});
   EXPECT_EQ(out[0].det.label, "pedestrian");  // the detection becomes the track's label
 }
@@ -191,13 +183,13 @@ TEST(Tracker, DistanceGateAndPerClassThresholds) {
   Tracker t(c, s);
   t.begin_sequence("seq");
   // Car 0.08 is below its detection threshold; pedestrian 0.08 passes but is below birth.
-  EXPECT_TRUE(t.step(frame(0, {det(0, "car", 0.08), det(10, "pedestrian", 0.08)})).empty());
+  EXPECT_TRUE(t.step(frame(0, {kBox.at(0, 0).score(0.08), kBox.label("pedestrian").at(10, 0).score(0.08)})).empty());
   EXPECT_TRUE(t.tracks().empty());
-  t.step(frame(1, {det(10, "pedestrian", 0.9)}));
+  t.step(frame(1, {kBox.label("pedestrian").at(10, 0).score(0.9)}));
   // A weak detection (above the detection threshold) may continue a track without starting one.
-  EXPECT_EQ(ids(t.step(frame(2, {det(10.2, "pedestrian", 0.07)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(2, {kBox.label("pedestrian").at(10.2, 0).score(0.07)}))), std::vector<int>{1});
   // 0.8 m away: p = 0.6 passes the yes threshold but the 0.5 m pedestrian gate rejects it.
-  EXPECT_EQ(ids(t.step(frame(3, {det(11.0, "pedestrian", 0.9)}))), std::vector<int>{2});
+  EXPECT_EQ(ids(t.step(frame(3, {kBox.label("pedestrian").at(11.0, 0).score(0.9)}))), std::vector<int>{2});
 }
 
 TEST(Tracker, YesThresholdBeforeVersusThresholdAfter) {
@@ -210,9 +202,9 @@ TEST(Tracker, YesThresholdBeforeVersusThresholdAfter) {
     c.rule = rule;
     Tracker t(c, s);
     t.begin_sequence("seq");
-    t.step(frame(0, {det(0), det(30)}));  // A = 1, B = 2
+    t.step(frame(0, {kBox.at(0, 0), kBox.at(30, 0)}));  // A = 1, B = 2
     s.table = {{{1, 0}, 0.95}, {{1, 1}, 0.45}, {{2, 0}, 0.55}, {{2, 1}, 0.0}};
-    t.step(frame(1, {det(0), det(60)}));
+    t.step(frame(1, {kBox.at(0, 0), kBox.at(60, 0)}));
     if (rule == FeasibilityRule::YesThresholdBefore) EXPECT_EQ(matched_ids(t), std::vector<int>{1});
     else EXPECT_EQ(matched_ids(t), std::vector<int>{2});
   }
@@ -224,9 +216,9 @@ TEST(Tracker, DistanceWeightBreaksTiesTowardsTheNearerDetection) {
   c.distance_weight = 0.1;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0)}));
+  t.step(frame(0, {kBox.at(0, 0)}));
   s.table = {{{1, 0}, 0.9}, {{1, 1}, 0.9}};
-  const auto out = t.step(frame(1, {det(1.0), det(0.2)}));
+  const auto out = t.step(frame(1, {kBox.at(1.0, 0), kBox.at(0.2, 0)}));
   ASSERT_EQ(t.tracks().size(), 2u);
   EXPECT_DOUBLE_EQ(t.tracks()[0].last.box.x, 0.2);
 }
@@ -237,7 +229,7 @@ TEST(Tracker, HistoryKeepsTheLastLObservationsOldestFirst) {
   c.history_length = 3;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  for (int f = 0; f < 5; ++f) t.step(frame(f, {det(0.1 * f, "car", 0.5 + f)}));
+  for (int f = 0; f < 5; ++f) t.step(frame(f, {kBox.at(0.1 * f, 0).score(0.5 + f)}));
   const Track& tr = t.tracks().at(0);
   ASSERT_EQ(tr.history.size(), 3u);
   EXPECT_EQ(tr.history[0].frame, 2);
@@ -251,14 +243,14 @@ TEST(Tracker, AScorerFailureNeverEscapesAFrame) {
   s.fail_at = 1;
   Tracker t(base_config(), s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0)}));
+  t.step(frame(0, {kBox.at(0, 0)}));
   std::vector<TrackedObject> out;
-  EXPECT_NO_THROW(out = t.step(frame(1, {det(0.1)})));
+  EXPECT_NO_THROW(out = t.step(frame(1, {kBox.at(0.1, 0)})));
   EXPECT_TRUE(t.last_frame_stats().scorer_failed);
   EXPECT_EQ(t.run_stats().scorer_failures, 1);
   EXPECT_NE(t.run_stats().first_scorer_error.find("boom"), std::string::npos);
   EXPECT_EQ(ids(out), std::vector<int>{2});  // unmatched: the detection started a track
-  EXPECT_EQ(ids(t.step(frame(2, {det(0.2)}))), std::vector<int>{2});
+  EXPECT_EQ(ids(t.step(frame(2, {kBox.at(0.2, 0)}))), std::vector<int>{2});
 }
 
 // A FatalError (a model giving NaN) ends the run: skipping it frame after frame would track
@@ -268,18 +260,18 @@ TEST(Tracker, AFatalScorerErrorEndsTheRun) {
   s.fatal_at = 1;
   Tracker t(base_config(), s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0)}));
-  EXPECT_THROW(t.step(frame(1, {det(0.1)})), FatalError);
+  t.step(frame(0, {kBox.at(0, 0)}));
+  EXPECT_THROW(t.step(frame(1, {kBox.at(0.1, 0)})), FatalError);
 }
 
 TEST(Tracker, BadBoxesAreGatedOutNotFatal) {
   TestScorer s;
   Tracker t(base_config(), s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0)}));
-  Detection bad = det(0.1);
+  t.step(frame(0, {kBox.at(0, 0)}));
+  Detection bad = kBox.at(0.1, 0);
   bad.box.x = std::nan("");
-  Detection flat = det(0.1);
+  Detection flat = kBox.at(0.1, 0);
   flat.box.l = 0;
   std::vector<TrackedObject> out;
   EXPECT_NO_THROW(out = t.step(frame(1, {bad, flat})));
@@ -298,8 +290,8 @@ TEST(Tracker, PerClassLifecycle) {
   c.classes["pedestrian"].max_age = 3;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  EXPECT_EQ(ids(t.step(frame(0, {det(0, "car"), det(10, "pedestrian")}))), std::vector<int>{2});
-  EXPECT_EQ(ids(t.step(frame(1, {det(0, "car"), det(10, "pedestrian")}))), (std::vector<int>{1, 2}));
+  EXPECT_EQ(ids(t.step(frame(0, {kBox.at(0, 0), kBox.label("pedestrian").at(10, 0)}))), std::vector<int>{2});
+  EXPECT_EQ(ids(t.step(frame(1, {kBox.at(0, 0), kBox.label("pedestrian").at(10, 0)}))), (std::vector<int>{1, 2}));
   t.step(frame(2, {}));
   ASSERT_EQ(t.tracks().size(), 1u);  // car removed after one miss, pedestrian kept
   EXPECT_EQ(t.tracks()[0].label, "pedestrian");
@@ -310,7 +302,7 @@ TEST(Tracker, RunResetsBetweenSequences) {
   Tracker t(base_config(), s);
   Sequence seq;
   seq.name = "a";
-  seq.frames = {frame(0, {det(0)}), frame(1, {det(0.1), det(9)})};
+  seq.frames = {frame(0, {kBox.at(0, 0)}), frame(1, {kBox.at(0.1, 0), kBox.at(9, 0)})};
   const SequenceResult r1 = t.run(seq);
   const SequenceResult r2 = t.run(seq);
   ASSERT_EQ(r2.frames.size(), 2u);
@@ -329,12 +321,12 @@ TEST(Tracker, ConstantVelocityMotionGatesOnThePrediction) {
     Tracker t(c, s);
     t.begin_sequence("seq");
     // First two frames 0.5 m apart (inside the gate either way) teach the filter a velocity.
-    t.step(frame(0, {det(0.0)}));
-    t.step(frame(1, {det(0.5)}));
+    t.step(frame(0, {kBox.at(0.0, 0)}));
+    t.step(frame(1, {kBox.at(0.5, 0)}));
     s.table.clear();
     for (int f = 2; f < 6; ++f) {
       s.table[{1, 0}] = 0.9;  // the scorer would say yes; only the gate decides
-      t.step(frame(f, {det(0.5 + 0.5 * (f - 1) + 0.6 * (f - 1))}));
+      t.step(frame(f, {kBox.at(0.5 + 0.5 * (f - 1) + 0.6 * (f - 1), 0)}));
     }
     if (motion == MotionModel::None) EXPECT_GT(t.tracks().back().id, 1);
     else EXPECT_EQ(t.tracks().back().id, 1);
@@ -354,9 +346,9 @@ TEST(Tracker, ReportedScoreModes) {
     Tracker t(c, s);
     t.begin_sequence("seq");
     std::vector<double> out;
-    out.push_back(t.step(frame(0, {det(0.0, "car", 1.0)}))[0].det.score);
-    out.push_back(t.step(frame(1, {det(0.1, "car", 3.0)}))[0].det.score);
-    out.push_back(t.step(frame(2, {det(0.2, "car", 8.0)}))[0].det.score);
+    out.push_back(t.step(frame(0, {kBox.at(0.0, 0).score(1.0)}))[0].det.score);
+    out.push_back(t.step(frame(1, {kBox.at(0.1, 0).score(3.0)}))[0].det.score);
+    out.push_back(t.step(frame(2, {kBox.at(0.2, 0).score(8.0)}))[0].det.score);
     out.push_back(t.step(frame(3, {}))[0].det.score);
     return out;
   };
@@ -394,7 +386,7 @@ TEST(Tracker, HitCreditByPYesCreditsEachMatchByTheJudgesConfidence) {
     Tracker t(c, s);
     t.begin_sequence("seq");
     std::vector<double> out;
-    for (int f = 0; f < 3; ++f) out.push_back(t.step(frame(f, {det(0.1 * f, "car", 1.0)}))[0].det.score);
+    for (int f = 0; f < 3; ++f) out.push_back(t.step(frame(f, {kBox.at(0.1 * f, 0).score(1.0)}))[0].det.score);
     EXPECT_EQ(t.tracks().size(), 1u);
     return out;
   };
@@ -411,17 +403,18 @@ TEST(Tracker, ConfirmScoreConfirmsAHighScoringBirthAtOnce) {
   Tracker t(c, s);
   t.begin_sequence("seq");
   // Track 1 born at score 6 (>= 5): reported at once. Track 2 (x = 10) born at score 2: tentative.
-  EXPECT_EQ(ids(t.step(frame(0, {det(0.0, "car", 6.0), det(10.0, "car", 2.0)}))), std::vector<int>{1});
+  EXPECT_EQ(ids(t.step(frame(0, {kBox.at(0.0, 0).score(6.0), kBox.at(10.0, 0).score(2.0)}))), std::vector<int>{1});
   // Track 2 matched with score 5: confirmed by that detection at hits 2 < 3.
-  EXPECT_EQ(ids(t.step(frame(1, {det(0.1, "car", 1.0), det(10.1, "car", 5.0)}))), (std::vector<int>{1, 2}));
+  EXPECT_EQ(ids(t.step(frame(1, {kBox.at(0.1, 0).score(1.0), kBox.at(10.1, 0).score(5.0)}))), (std::vector<int>{1, 2}));
   // Without confirm_score neither would be reported before their third hit.
   TestScorer s2;
   c.defaults.confirm_score.reset();
   Tracker t2(c, s2);
   t2.begin_sequence("seq");
-  EXPECT_TRUE(t2.step(frame(0, {det(0.0, "car", 6.0), det(10.0, "car", 2.0)})).empty());
-  EXPECT_TRUE(t2.step(frame(1, {det(0.1, "car", 1.0), det(10.1, "car", 5.0)})).empty());
-  EXPECT_EQ(ids(t2.step(frame(2, {det(0.2, "car", 1.0), det(10.2, "car", 1.0)}))), (std::vector<int>{1, 2}));
+  EXPECT_TRUE(t2.step(frame(0, {kBox.at(0.0, 0).score(6.0), kBox.at(10.0, 0).score(2.0)})).empty());
+  EXPECT_TRUE(t2.step(frame(1, {kBox.at(0.1, 0).score(1.0), kBox.at(10.1, 0).score(5.0)})).empty());
+  EXPECT_EQ(ids(t2.step(frame(2, {kBox.at(0.2, 0).score(1.0), kBox.at(10.2, 0).score(1.0)}))),
+            (std::vector<int>{1, 2}));
 }
 
 TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
@@ -437,7 +430,7 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   Tracker t(c, s);
   t.begin_sequence("seq");
   std::vector<TrackedObject> out;
-  for (int f = 0; f < 6; ++f) out = t.step(frame(f, {det(1.0 * f)}));
+  for (int f = 0; f < 6; ++f) out = t.step(frame(f, {kBox.at(1.0 * f, 0)}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].det.box.x, 5.0, 0.2);   // posterior ≈ the detection after a steady run
   out = t.step(frame(6, {}));                 // missed
@@ -449,8 +442,8 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   c.motion.report = ReportedBox::Detection;
   Tracker t2(c, s);
   t2.begin_sequence("seq");
-  for (int f = 0; f < 5; ++f) t2.step(frame(f, {det(1.0 * f)}));
-  out = t2.step(frame(5, {det(5.0)}));
+  for (int f = 0; f < 5; ++f) t2.step(frame(f, {kBox.at(1.0 * f, 0)}));
+  out = t2.step(frame(5, {kBox.at(5.0, 0)}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
   out = t2.step(frame(6, {}));
@@ -459,7 +452,7 @@ TEST(Tracker, ReportStateWritesTheKalmanPosteriorAndTheLostPrediction) {
   c.motion.model = MotionModel::None;
   Tracker t3(c, s);
   t3.begin_sequence("seq");
-  for (int f = 0; f < 6; ++f) t3.step(frame(f, {det(1.0 * f)}));
+  for (int f = 0; f < 6; ++f) t3.step(frame(f, {kBox.at(1.0 * f, 0)}));
   out = t3.step(frame(6, {}));
   ASSERT_EQ(out.size(), 1u);
   EXPECT_DOUBLE_EQ(out[0].det.box.x, 5.0);
@@ -476,7 +469,7 @@ TEST(Tracker, TrackKeepsOneClassAcrossLabelFlips) {
     t.begin_sequence("seq");
     std::vector<std::pair<int, std::string>> out;  // (id, reported class) per frame
     for (int i = 0; i < static_cast<int>(labels.size()); ++i) {
-      const auto& objs = t.step(frame(i, {det(0.2 * i, labels[i])}));
+      const auto& objs = t.step(frame(i, {kBox.label(labels[i]).at(0.2 * i, 0)}));
       for (const auto& o : objs) out.emplace_back(o.track_id, o.det.label);
     }
     return out;
@@ -520,10 +513,10 @@ TEST(Tracker, VoteNeedsStrictlyMoreMatchesToChangeClass) {
   c.track_class = TrackClassRule::Vote;
   Tracker t(c, s);
   t.begin_sequence("seq");
-  t.step(frame(0, {det(0.0, "bus")}));
-  t.step(frame(1, {det(0.1, "truck")}));  // 1 : 1 — a tie keeps bus
+  t.step(frame(0, {kBox.label("bus").at(0.0, 0)}));
+  t.step(frame(1, {kBox.label("truck").at(0.1, 0)}));  // 1 : 1 — a tie keeps bus
   EXPECT_EQ(t.tracks().at(0).label, "bus");
-  t.step(frame(2, {det(0.2, "truck")}));  // 1 : 2 — truck
+  t.step(frame(2, {kBox.label("truck").at(0.2, 0)}));  // 1 : 2 — truck
   EXPECT_EQ(t.tracks().at(0).label, "truck");
 }
 
@@ -538,7 +531,8 @@ TEST(TrackerConfig, ClassGroupsAndTrackClassParse) {
   EXPECT_TRUE(c.may_match("car", "bus"));
   EXPECT_FALSE(c.may_match("car", "bicycle"));
   EXPECT_FALSE(c.may_match("pedestrian", "car"));
-  EXPECT_NE(format_tracker_config(c).find("class_groups: [[car, truck, bus], [bicycle, motorcycle]]"), std::string::npos);
+  EXPECT_NE(format_tracker_config(c).find("class_groups: [[car, truck, bus], [bicycle, motorcycle]]"),
+            std::string::npos);
   EXPECT_NE(format_tracker_config(c).find("track_class: vote"), std::string::npos);
   auto error_of = [](const char* yaml) {
     try {
@@ -550,6 +544,7 @@ TEST(TrackerConfig, ClassGroupsAndTrackClassParse) {
   };
   EXPECT_EQ(error_of("{class_groups: [[car, truck], [truck]]}"),
             "p.yaml: tracker.class_groups: class 'truck' is in more than one group");
-  EXPECT_EQ(error_of("{class_groups: [car, truck]}"), "p.yaml: tracker.class_groups: each group must be a non-empty list of classes");
+  EXPECT_EQ(error_of("{class_groups: [car, truck]}"),
+            "p.yaml: tracker.class_groups: each group must be a non-empty list of classes");
   EXPECT_EQ(error_of("{track_class: majority}"), "p.yaml: tracker.track_class: expected last or vote, got 'majority'");
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "detection_fixture.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
 #include "nova/data/kitti_dataset.hpp"
@@ -31,14 +32,8 @@ GtObject gt_car(int frame, int id, double x, double y) {
   return g;
 }
 
-Detection det_car(int frame, double x, double y, double score = 5) {
-  Detection d;
-  d.frame = frame;
-  d.box = Box3D{x, y, 0.8, 4.0, 1.8, 1.6, 0.0};
-  d.score = score;
-  d.label = "car";
-  return d;
-}
+// The mining scenes' cars: 4 × 1.8 × 1.6 m at z = 0.8 (the GT boxes' size), score 5.
+const nova::testing::DetectionMaker kCar = nova::testing::det("car").at(0, 0, 0.8).size(4.0, 1.8, 1.6);
 
 // n_objects cars side by side 3 m apart, driving +x at 1 m/frame; detections = GT shifted 0.1 m,
 // plus one clutter detection per frame far away.
@@ -53,9 +48,9 @@ Sequence synthetic_scene(int n_objects, int n_frames) {
     s.frames[t].index = t;
     for (int k = 0; k < n_objects; ++k) {
       s.gt[t].push_back(gt_car(t, 10 + k, 1.0 * t, 3.0 * k));
-      s.frames[t].detections.push_back(det_car(t, 1.0 * t + 0.1, 3.0 * k));
+      s.frames[t].detections.push_back(kCar.frame(t).at(1.0 * t + 0.1, 3.0 * k));
     }
-    s.frames[t].detections.push_back(det_car(t, 100, 100, 0.5));  // clutter
+    s.frames[t].detections.push_back(kCar.frame(t).at(100, 100).score(0.5));  // clutter
   }
   return s;
 }
@@ -72,8 +67,8 @@ TEST(GtMatching, TiesByHungarianOnIouAndLeavesClutter) {
   gt.push_back(dc);
   // Detection 0 overlaps both GT boxes; the Hungarian must give 7 to det 1 (its only feasible
   // partner, IoU 1) and 8 to det 0, not greedily 7 to det 0.
-  std::vector<Detection> dets{det_car(0, 0, 1.0), det_car(0, 0, 0), det_car(0, 50, 0)};
-  Detection ped = det_car(0, 0, 2.0);
+  std::vector<Detection> dets{kCar.frame(0).at(0, 1.0), kCar.frame(0).at(0, 0), kCar.frame(0).at(50, 0)};
+  Detection ped = kCar.frame(0).at(0, 2.0);
   ped.label = "pedestrian";  // same place as GT 8 but another class: never tied
   dets.push_back(ped);
   const MatchStats s = tie_frame_to_gt(dets, gt, MatchMetric::Iou3d, 0.25, 2.0);
@@ -89,11 +84,11 @@ TEST(GtMatching, TiesByHungarianOnIouAndLeavesClutter) {
 
 TEST(GtMatching, CentreDistanceMetricForNuScenesStylePresets) {
   std::vector<GtObject> gt{gt_car(0, 3, 0, 0)};
-  std::vector<Detection> dets{det_car(0, 1.9, 0), det_car(0, 0, 2.1)};
+  std::vector<Detection> dets{kCar.frame(0).at(1.9, 0), kCar.frame(0).at(0, 2.1)};
   tie_frame_to_gt(dets, gt, MatchMetric::CentreDistance, 0.25, 2.0);
   EXPECT_EQ(dets[0].gt_id, 3);  // 1.9 m <= 2 m (its IoU is only 2.1·1.8/(2·7.2 − 3.78) = 0.356)
   EXPECT_EQ(dets[1].gt_id, -1);
-  dets = {det_car(0, 2.1, 0)};
+  dets = {kCar.frame(0).at(2.1, 0)};
   tie_frame_to_gt(dets, gt, MatchMetric::CentreDistance, 0.25, 2.0);
   EXPECT_EQ(dets[0].gt_id, -1);
 }

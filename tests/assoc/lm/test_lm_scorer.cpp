@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <fstream>
 
+#include "detection_fixture.hpp"
 #include "nova/assoc/lm/lm_config.hpp"
 #include "nova/assoc/lm/lm_scorer.hpp"
 #include "nova/core/error.hpp"
@@ -21,14 +22,8 @@ namespace {
 
 using nova::testing::kitti_split;
 
-Detection det(int frame, const std::string& label, double x, double y) {
-  Detection d;
-  d.frame = frame;
-  d.label = label;
-  d.box = {x, y, -0.5, 4.0, 1.7, 1.5, 0.1 * x};
-  d.score = 0.8;
-  return d;
-}
+// The LM scorer tests' box: 4 × 1.7 × 1.5 m at z = -0.5, score 0.8 (yaw set per call).
+const nova::testing::DetectionMaker kBox = nova::testing::det().at(0, 0, -0.5).size(4, 1.7, 1.5).score(0.8);
 
 fs::path write_preset(const std::string& body) {
   const auto dir = fs::temp_directory_path() / ("nova_lm_cfg_" + std::to_string(::getpid())) / "configs";
@@ -57,11 +52,14 @@ TEST(LmScorer, GatedCellsGetTheReferencePYes) {
   EXPECT_EQ(scorer.name(), "lm");
 
   Track a, b, c;
-  a.history = {det(4, "car", 10, 2), det(5, "car", 11, 2)};
-  b.history = {det(5, "pedestrian", 3, -4)};
-  c.history = {det(2, "cyclist", 20, 5), det(3, "cyclist", 21, 5), det(4, "cyclist", 22, 5), det(5, "cyclist", 23, 5)};
+  a.history = {kBox.frame(4).at(10, 2).yaw(1.0), kBox.frame(5).at(11, 2).yaw(1.1)};
+  b.history = {kBox.frame(5).label("pedestrian").at(3, -4).yaw(0.3)};
+  c.history = {kBox.frame(2).label("cyclist").at(20, 5).yaw(2.0), kBox.frame(3).label("cyclist").at(21, 5).yaw(2.1),
+               kBox.frame(4).label("cyclist").at(22, 5).yaw(2.2), kBox.frame(5).label("cyclist").at(23, 5).yaw(2.3)};
   std::vector<const Track*> tracks = {&a, &b, &c};
-  std::vector<Detection> dets = {det(6, "car", 12, 2), det(6, "pedestrian", 3.5, -4), det(6, "cyclist", 24, 5)};
+  std::vector<Detection> dets = {kBox.frame(6).at(12, 2).yaw(1.2),
+                                 kBox.frame(6).label("pedestrian").at(3.5, -4).yaw(0.35),
+                                 kBox.frame(6).label("cyclist").at(24, 5).yaw(2.4)};
   GateMask gate;
   gate.rows = 3;
   gate.cols = 3;
@@ -116,8 +114,9 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto, 0.08);
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto_margin, 1.0);  // the veto applies at every margin
   EXPECT_FALSE(kitti.kinematic_prior->suppress_vetoed);
-  EXPECT_NE(format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}"),
-            std::string::npos);
+  EXPECT_NE(
+      format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false}"),
+      std::string::npos);
   // The faithful and motion-gated presets run the LM alone.
   for (const char* name : {"/configs/kitti_nova_release.yaml", "/configs/kitti_lm_motion_gated.yaml"})
     EXPECT_FALSE(parse_lm_config(load_preset(std::string(NOVA_SOURCE_DIR) + name), {}).kinematic_prior) << name;
