@@ -14,6 +14,35 @@ std::map<std::string, ConfigReference>& config_reference_registry() {
   return r;
 }
 
+std::string NumberRange::text() const {
+  const bool lo = min > -kNoMax, hi = max < kNoMax;
+  if (lo && hi)
+    return std::string("in ") + (open_min ? "(" : "[") + format_config_number(min) + ", " + format_config_number(max) +
+           (open_max ? ")" : "]");
+  if (lo) return (open_min ? "> " : ">= ") + format_config_number(min);
+  if (hi) return (open_max ? "< " : "<= ") + format_config_number(max);
+  return "";
+}
+
+namespace config_keys_detail {
+std::string integer_range_text(int min_value, int max_value) {
+  const bool lo = min_value > std::numeric_limits<int>::min(), hi = max_value < std::numeric_limits<int>::max();
+  if (lo && hi) return "in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
+  if (lo) return ">= " + std::to_string(min_value);
+  if (hi) return "<= " + std::to_string(max_value);
+  return "";
+}
+}  // namespace config_keys_detail
+
+std::string reference_row(const std::string& key, const std::string& values, const std::string& default_text,
+                          const std::string& doc) {
+  return "| `" + key + "` | " + values + " | " + default_text + " | " + doc + " |\n";
+}
+
+std::string block_reference_row(const std::string& key, const std::string& doc) {
+  return reference_row(key, "mapping", "(keys below)", doc);
+}
+
 std::string format_config_number(double v) {
   std::ostringstream o;
   o << v;
@@ -24,7 +53,7 @@ bool is_none_word(const YAML::Node& n) {
   return n.IsNull() || (n.IsScalar() && (n.Scalar() == "none" || n.Scalar() == "None"));
 }
 
-double read_config_number(const YAML::Node& n, const KeyContext& at, double min_value, double max_value) {
+double read_config_number(const YAML::Node& n, const KeyContext& at, const NumberRange& range) {
   double v = 0;
   try {
     v = n.as<double>();
@@ -32,11 +61,12 @@ double read_config_number(const YAML::Node& n, const KeyContext& at, double min_
     throw at.error("expected a number, got '" + shown(n) + "'");
   }
   if (!std::isfinite(v)) throw at.error("must be finite");
-  if (min_value > -kNoMax && max_value < kNoMax && (v < min_value || v > max_value))
-    throw at.error("must be in [" + format_config_number(min_value) + ", " + format_config_number(max_value) + "]");
-  if (v < min_value) throw at.error("must be >= " + format_config_number(min_value));
-  if (v > max_value) throw at.error("must be <= " + format_config_number(max_value));
+  if (!range.contains(v)) throw at.error("must be " + range.text());
   return v;
+}
+
+double read_config_number(const YAML::Node& n, const KeyContext& at, double min_value, double max_value) {
+  return read_config_number(n, at, NumberRange{.min = min_value, .max = max_value});
 }
 
 long long read_config_integer(const YAML::Node& n, const KeyContext& at, long long min_value, long long max_value) {
@@ -49,6 +79,23 @@ long long read_config_integer(const YAML::Node& n, const KeyContext& at, long lo
   if (v < min_value) throw at.error("must be >= " + std::to_string(min_value));
   if (v > max_value) throw at.error("must be <= " + std::to_string(max_value));
   return v;
+}
+
+int read_config_int(const YAML::Node& n, const KeyContext& at, int min_value, int max_value) {
+  const bool both = min_value > std::numeric_limits<int>::min() && max_value < std::numeric_limits<int>::max();
+  const long long v = read_config_integer(n, at, both ? std::numeric_limits<long long>::min() : min_value,
+                                          both ? std::numeric_limits<long long>::max() : max_value);
+  if (v < min_value || v > max_value)
+    throw at.error("must be " + config_keys_detail::integer_range_text(min_value, max_value));
+  return static_cast<int>(v);
+}
+
+unsigned long long read_config_unsigned(const YAML::Node& n, const KeyContext& at) {
+  try {
+    return n.as<unsigned long long>();
+  } catch (const YAML::Exception&) {
+    throw at.error("expected an integer >= 0, got '" + shown(n) + "'");
+  }
 }
 
 bool read_config_bool(const YAML::Node& n, const KeyContext& at) {
