@@ -2,64 +2,72 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "nova/core/error.hpp"
+#include "nova/data/config_keys.hpp"
 #include "nova/data/preset.hpp"
 
 namespace nova {
 namespace {
 
+using K = KinematicConfig;
+using A = ClassAffinity;
+using N = KalmanNoise;
+
 bool is_distance(AffinityMetric m) { return m == AffinityMetric::Distance3D || m == AffinityMetric::DistanceBev; }
 
-Error key_error(const std::string& path, const std::string& where, const std::string& msg) {
-  return Error(path + ": " + where + ": " + msg);
+// The Kalman filters' diagonals: `noise:` of the section, and of a class (from the section's).
+const ConfigKeys<N>& noise_keys() {
+  static const NumberRange kPositive{.min = 0, .open_min = true};
+  static const ConfigKeys<N> keys = {
+      number_list_key<N>("p0", [](N& n) -> auto& { return n.p0; }, kPositive,
+                         "initial state covariance (x, y, z, yaw, l, w, h, vx, vy, vz)"),
+      number_list_key<N>("q", [](N& n) -> auto& { return n.q; }, kPositive, "process noise (same order)"),
+      number_list_key<N>("r", [](N& n) -> auto& { return n.r; }, kPositive, "measurement noise (x, y, z, yaw, l, w, h)"),
+  };
+  return keys;
 }
 
-ClassAffinity parse_affinity(const YAML::Node& n, const std::string& path, const std::string& where,
-                             ClassAffinity a) {
-  check_known_keys(n, path, where, {"metric", "threshold", "noise"});
-  if (const YAML::Node m = n["metric"]) {
-    const std::string s = m.IsScalar() ? m.Scalar() : "";
-    if (s == "giou_3d") a.metric = AffinityMetric::GIoU3D;
-    else if (s == "iou_3d") a.metric = AffinityMetric::IoU3D;
-    else if (s == "dist_3d") a.metric = AffinityMetric::Distance3D;
-    else if (s == "dist_bev") a.metric = AffinityMetric::DistanceBev;
-    else throw key_error(path, where + ".metric", "expected giou_3d, iou_3d, dist_3d or dist_bev, got '" + s + "'");
-  }
-  if (const YAML::Node t = n["threshold"]) {
-    try {
-      a.threshold = t.as<double>();
-    } catch (const YAML::Exception&) {
-      throw key_error(path, where + ".threshold", "expected a number");
-    }
-    if (!std::isfinite(a.threshold)) throw key_error(path, where + ".threshold", "must be finite");
-  }
+// `default:` and each class under `classes:` (which may also set `noise:`).
+const ConfigKeys<A>& affinity_keys() {
+  static const ConfigKeys<A> keys = {
+      enum_key<A, AffinityMetric>("metric", [](A& a) -> AffinityMetric& { return a.metric; },
+                                  enum_words({AffinityMetric::GIoU3D, AffinityMetric::IoU3D, AffinityMetric::Distance3D,
+                                              AffinityMetric::DistanceBev}),
+                                  "affinity of a track's prediction and a detection: p_yes = (g + 1) / 2, iou, or "
+                                  "1 − d / distance_scale (3D or bird's-eye-view centre distance)"),
+      number_key<A>("threshold", [](A& a) -> double& { return a.threshold; }, -kNoMax, kNoMax,
+                    "the affinity a match needs, in the metric's units: GIoU in [-1, 1], IoU in [0, 1], a distance "
+                    "> 0 and below distance_scale [m]"),
+  };
+  return keys;
+}
+
+// The section's own keys (besides classes and tracker). Table order is the dump's order.
+const ConfigKeys<K>& section_keys() {
+  static const ConfigKeys<K> keys = {
+      number_key<K>("distance_scale", [](K& c) -> double& { return c.distance_scale; },
+                    NumberRange{.min = 0, .open_min = true},
+                    "p_yes = 1 − d / distance_scale for the distance metrics, clipped to [0, 1] [m]"),
+      enum_key<K, ReportedBox>("report", [](K& c) -> ReportedBox& { return c.motion.report; },
+                               enum_words({ReportedBox::State, ReportedBox::Detection}),
+                               "box of a matched track: its Kalman state (AB3DMOT) or its detection"),
+      block_key<K>("noise", [](K& c) -> N& { return c.motion.noise; }, noise_keys(),
+                   "the constant-velocity Kalman filters' diagonals (a class's `noise:` starts from these)"),
+      block_key<K>("default", [](K& c) -> A& { return c.defaults; }, affinity_keys(),
+                   "metric and threshold of the classes not under `classes:` (and where those start from)"),
+  };
+  return keys;
+}
+
+// The threshold's range depends on the metric (and, for distances, on distance_scale: below).
+void check_threshold(const ClassAffinity& a, const std::string& path, const std::string& where) {
+  auto fail = [&](const std::string& msg) { return Error(path + ": " + where + ".threshold: " + msg); };
   const double t = a.threshold;
-  if (a.metric == AffinityMetric::GIoU3D && (t < -1 || t > 1))
-    throw key_error(path, where + ".threshold", "GIoU threshold must be in [-1, 1]");
-  if (a.metric == AffinityMetric::IoU3D && (t < 0 || t > 1))
-    throw key_error(path, where + ".threshold", "IoU threshold must be in [0, 1]");
-  if (is_distance(a.metric) && t <= 0)
-    throw key_error(path, where + ".threshold", "distance threshold must be > 0 [m]");
-  return a;
-}
-
-template <std::size_t N>
-void read_diag(const YAML::Node& n, const std::string& path, const std::string& where, std::array<double, N>& out) {
-  if (!n) return;
-  std::vector<double> v;
-  try {
-    v = n.as<std::vector<double>>();
-  } catch (const YAML::Exception&) {
-    throw key_error(path, where, "expected a list of " + std::to_string(N) + " numbers");
-  }
-  if (v.size() != N) throw key_error(path, where, "expected " + std::to_string(N) + " values, got " + std::to_string(v.size()));
-  for (std::size_t i = 0; i < N; ++i) {
-    if (!(v[i] > 0) || !std::isfinite(v[i])) throw key_error(path, where, "values must be finite and > 0");
-    out[i] = v[i];
-  }
+  if (a.metric == AffinityMetric::GIoU3D && (t < -1 || t > 1)) throw fail("GIoU threshold must be in [-1, 1]");
+  if (a.metric == AffinityMetric::IoU3D && (t < 0 || t > 1)) throw fail("IoU threshold must be in [0, 1]");
+  if (is_distance(a.metric) && t <= 0) throw fail("distance threshold must be > 0 [m]");
 }
 
 }  // namespace
@@ -97,43 +105,32 @@ double KinematicConfig::threshold_p(const std::string& label) const {
 KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string& path, const std::string& where) {
   KinematicConfig c;
   if (!node || node.IsNull()) return c;
-  check_known_keys(node, path, where, {"distance_scale", "report", "noise", "default", "classes", "tracker"});
-  if (const YAML::Node r = node["report"]) {
-    const std::string v = r.IsScalar() ? r.Scalar() : "";
-    if (v == "state") c.motion.report = ReportedBox::State;
-    else if (v == "detection") c.motion.report = ReportedBox::Detection;
-    else throw key_error(path, where + ".report", "expected state or detection, got '" + v + "'");
-  }
-  if (const YAML::Node s = node["distance_scale"]) {
-    try {
-      c.distance_scale = s.as<double>();
-    } catch (const YAML::Exception&) {
-      throw key_error(path, where + ".distance_scale", "expected a number");
-    }
-    if (!(c.distance_scale > 0) || !std::isfinite(c.distance_scale))
-      throw key_error(path, where + ".distance_scale", "must be > 0 [m]");
-  }
-  auto read_noise = [&](const YAML::Node& n, const std::string& w, KalmanNoise& out) {
-    check_known_keys(n, path, w, {"p0", "q", "r"});
-    read_diag(n["p0"], path, w + ".p0", out.p0);
-    read_diag(n["q"], path, w + ".q", out.q);
-    read_diag(n["r"], path, w + ".r", out.r);
-  };
-  if (const YAML::Node n = node["noise"]) read_noise(n, where + ".noise", c.motion.noise);
-  if (const YAML::Node d = node["default"]) c.defaults = parse_affinity(d, path, where + ".default", c.defaults);
+  std::vector<std::string> allowed = section_keys().names();
+  allowed.insert(allowed.end(), {"classes", "tracker"});
+  check_known_keys(node, path, where, allowed);
+  section_keys().apply(node, path, where, c);
+  check_threshold(c.defaults, path, where + ".default");
   if (const YAML::Node cls = node["classes"]) {
-    if (!cls.IsMap()) throw key_error(path, where + ".classes", "expected a mapping of class: {metric, threshold}");
+    if (!cls.IsMap()) throw Error(path + ": " + where + ".classes: expected a mapping of class: {metric, threshold}");
+    std::vector<std::string> class_keys = affinity_keys().names();
+    class_keys.push_back("noise");
     for (const auto& kv : cls) {
       const std::string label = kv.first.as<std::string>();
-      c.classes[label] = parse_affinity(kv.second, path, where + ".classes." + label, c.defaults);
+      const std::string sub = where + ".classes." + label;
+      check_known_keys(kv.second, path, sub, class_keys);
+      ClassAffinity a = c.defaults;  // a class starts from `default:`
+      affinity_keys().apply(kv.second, path, sub, a);
+      check_threshold(a, path, sub);
+      c.classes[label] = a;
       // A class's noise starts from the section's and overrides the diagonals it lists.
-      if (const YAML::Node n = kv.second["noise"]) read_noise(n, where + ".classes." + label + ".noise", c.motion.class_noise.try_emplace(label, c.motion.noise).first->second);
+      if (const YAML::Node n = kv.second["noise"])
+        noise_keys().apply_block(n, path, sub + ".noise", c.motion.class_noise.try_emplace(label, c.motion.noise).first->second);
     }
   }
   // p = 1 − d / scale saturates at the scale, so a distance threshold must lie below it.
   auto check_scale = [&](const ClassAffinity& a, const std::string& name) {
     if (is_distance(a.metric) && a.threshold >= c.distance_scale)
-      throw key_error(path, where + "." + name + ".threshold", "distance threshold must be below distance_scale");
+      throw Error(path + ": " + where + "." + name + ".threshold: distance threshold must be below distance_scale");
   };
   check_scale(c.defaults, "default");
   for (const auto& [label, a] : c.classes) check_scale(a, "classes." + label);
@@ -141,35 +138,23 @@ KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string
 }
 
 std::string format_kinematic_config(const KinematicConfig& c) {
-  std::ostringstream o;
-  auto list = [&](const auto& arr) {
-    o << "[";
-    for (std::size_t i = 0; i < arr.size(); ++i) o << (i ? ", " : "") << arr[i];
-    o << "]";
-  };
-  o << "kinematic:\n  distance_scale: " << c.distance_scale << "\n  report: "
-    << to_string(c.motion.report) << "\n  noise:\n    p0: ";
-  list(c.motion.noise.p0);
-  o << "\n    q: ";
-  list(c.motion.noise.q);
-  o << "\n    r: ";
-  list(c.motion.noise.r);
-  o << "\n  default: {metric: " << to_string(c.defaults.metric) << ", threshold: " << c.defaults.threshold << "}\n";
-  if (!c.classes.empty()) o << "  classes:\n";
+  std::string o = "kinematic:\n" + section_keys().write(c, "  ");
+  if (!c.classes.empty()) o += "  classes:\n";
   for (const auto& [label, a] : c.classes) {
-    o << "    " << label << ": {metric: " << to_string(a.metric) << ", threshold: " << a.threshold
-      << "}  # p_yes >= " << c.to_p(a.metric, a.threshold) << "\n";
-    if (auto it = c.motion.class_noise.find(label); it != c.motion.class_noise.end()) {
-      o << "    " << label << ".noise: {p0: ";
-      list(it->second.p0);
-      o << ", q: ";
-      list(it->second.q);
-      o << ", r: ";
-      list(it->second.r);
-      o << "}\n";
-    }
+    std::string block = affinity_keys().write_inline(a);
+    if (auto it = c.motion.class_noise.find(label); it != c.motion.class_noise.end())
+      block += ", noise: {" + noise_keys().write_inline(it->second) + "}";
+    o += "    " + label + ": {" + block + "}  # p_yes >= " + format_config_number(c.to_p(a.metric, a.threshold)) + "\n";
   }
-  return o.str();
+  return o;
+}
+
+std::string kinematic_config_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + section_keys().reference_rows() +
+         reference_row("classes", "{class: {metric, threshold, noise}}", "(none)",
+                       "per class: `default:`'s keys (from `default:`), and `noise:` (from the section's)") +
+         reference_row("tracker", "tracker keys", "(none)",
+                       "overrides of the `tracker:` section for this scorer (its motion is set here: report, noise)");
 }
 
 }  // namespace nova

@@ -53,7 +53,10 @@ struct KinematicConfig {
 // Parses the section without its `tracker:` sub-block (see apply_tracker_config for that).
 KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string& path,
                                        const std::string& where = "kinematic");
+// The effective settings as a `kinematic:` section (it parses back to the same settings).
 std::string format_kinematic_config(const KinematicConfig& c);
+// The keys' reference table (Markdown), for `nova config keys`.
+std::string kinematic_config_reference();
 const char* to_string(AffinityMetric m);
 
 }  // namespace nova
