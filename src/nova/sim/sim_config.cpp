@@ -4,137 +4,235 @@
 #include <cmath>
 
 #include "nova/core/error.hpp"
+#include "nova/data/config_keys.hpp"
 
 namespace nova::sim {
 namespace {
 
-struct Ctx {
-  const std::string& path;
-  std::string section;
-  [[noreturn]] void fail(const std::string& key, const std::string& msg) const {
-    throw Error(path + ": " + section + "." + key + ": " + msg);
-  }
-};
+using S = SceneConfig;
+using C = SimClass;
+using D = DetectorConfig;
 
-template <typename T>
-T as(const YAML::Node& n, const Ctx& c, const std::string& key) {
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    c.fail(key, "wrong type");
-  }
+// `[min, max]` into two fields: numbers (T = double) or integers (int); `ok` is the preset's
+// condition on the pair and `message` its error.
+template <class Config, class T>
+ConfigKey<Config> min_max_key(std::string name, T Config::*lo, T Config::*hi, std::string values, bool (*ok)(T, T),
+                              std::string message, std::string doc) {
+  auto format = [](T v) { return std::is_same_v<T, int> ? std::to_string(v) : format_config_number(v); };
+  return {std::move(name), std::move(values), std::move(doc),
+          [=](const YAML::Node& n, const KeyContext& at, Config& c) {
+            if (!n.IsSequence() || n.size() != 2) throw at.error(message);
+            T v[2];
+            for (std::size_t i = 0; i < 2; ++i) {
+              const std::string key = at.key + "[" + std::to_string(i) + "]";
+              const KeyContext e{at.path, at.where, key};
+              if constexpr (std::is_same_v<T, int>) v[i] = read_config_int(n[i], e, std::numeric_limits<int>::min(),
+                                                                           std::numeric_limits<int>::max());
+              else v[i] = read_config_number(n[i], e, NumberRange{});
+            }
+            if (!ok(v[0], v[1])) throw at.error(message);
+            c.*lo = v[0];
+            c.*hi = v[1];
+          },
+          [=](const Config& c) -> std::optional<std::string> { return "[" + format(c.*lo) + ", " + format(c.*hi) + "]"; },
+          [=](const Config& c) { return ConfigValue{std::vector<double>{double(c.*lo), double(c.*hi)}}; }};
 }
 
-double number(const YAML::Node& n, const std::string& key, double v, const Ctx& c, double lo, double hi) {
-  if (!n[key]) return v;
-  const double x = as<double>(n[key], c, key);
-  if (!std::isfinite(x) || x < lo || x > hi)
-    c.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-  return x;
+// A mapping name: weight (each >= 0, summing to > 0), in the preset's order.
+template <class Config, class Get>
+ConfigKey<Config> weights_key(std::string name, Get get, std::string doc) {
+  return {std::move(name), "{name: weight >= 0}", std::move(doc),
+          [=](const YAML::Node& n, const KeyContext& at, Config& c) {
+            if (!n.IsMap()) throw at.error("expected a mapping of name: weight");
+            LabelWeights out;
+            double sum = 0;
+            for (const auto& kv : n) {
+              const std::string label = read_config_string(kv.first, at);
+              const std::string key = at.key + "." + label;
+              out.emplace_back(label, read_config_number(kv.second, KeyContext{at.path, at.where, key}, NumberRange{.min = 0}));
+              sum += out.back().second;
+            }
+            if (sum <= 0) throw at.error("weights sum to 0");
+            get(c) = std::move(out);
+          },
+          [=](const Config& c) -> std::optional<std::string> {
+            const LabelWeights& w = get(const_cast<Config&>(c));
+            if (w.empty()) return std::nullopt;
+            std::string o;
+            for (const auto& [label, x] : w) o += (o.empty() ? "" : ", ") + label + ": " + format_config_number(x);
+            return "{" + o + "}";
+          },
+          [=](const Config& c) {
+            ConfigFields f;
+            for (const auto& [label, x] : get(const_cast<Config&>(c))) f.emplace_back(label, ConfigValue{x});
+            return ConfigValue{f};
+          }};
 }
 
-int integer(const YAML::Node& n, const std::string& key, int v, const Ctx& c, int lo, int hi) {
-  if (!n[key]) return v;
-  const int x = as<int>(n[key], c, key);
-  if (x < lo || x > hi) c.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return x;
+bool objects_ok(int lo, int hi) { return lo >= 0 && hi >= lo && hi <= 500; }
+bool ego_speed_ok(double lo, double hi) { return lo >= 0 && hi >= lo && hi <= 40; }
+bool fp_range_ok(double lo, double hi) { return lo >= 0 && hi > lo; }
+
+// `sim:` (besides classes). Table order is the order the keys are read in.
+const ConfigKeys<S>& scene_keys() {
+  static const ConfigKeys<S> keys = {
+      int_key<S>("scenes", [](S& c) -> int& { return c.scenes; }, 1, 1000000, "scenes written (`--scenes` overrides)"),
+      uint64_key<S>("seed", [](S& c) -> uint64_t& { return c.seed; }, "random seed (`--seed` overrides)"),
+      int_key<S>("frames", [](S& c) -> int& { return c.frames; }, 1, 100000, "frames per scene"),
+      number_key<S>("frame_rate_hz", [](S& c) -> double& { return c.frame_rate_hz; }, 0.1, 1000, "[Hz]"),
+      // Objects per scene are simulated and held at once: bounded as nuScenes bounds boxes per sample.
+      min_max_key<S, int>("objects", &S::objects_min, &S::objects_max, "[min, max], 0 <= min <= max <= 500", objects_ok,
+                          "expected [min, max] with 0 <= min <= max <= 500", "objects placed per scene (uniform)"),
+      int_key<S>("lanes_per_direction", [](S& c) -> int& { return c.lanes_per_direction; }, 1, 6, "lanes each way"),
+      number_key<S>("lane_width", [](S& c) -> double& { return c.lane_width; }, 2, 6, "[m]"),
+      number_key<S>("sidewalk_width", [](S& c) -> double& { return c.sidewalk_width; }, 1, 20,
+                    "[m], beyond a 1 m curb strip where cars park"),
+      min_max_key<S, double>("ego_speed", &S::ego_speed_min, &S::ego_speed_max, "[min, max], 0 <= min <= max <= 40",
+                             ego_speed_ok, "expected [min, max] m/s", "the ego vehicle's speed range [m/s]"),
+      number_key<S>("ego_stop_and_go_prob", [](S& c) -> double& { return c.ego_stop_and_go_prob; }, 0, 1,
+                    "P(the ego stops and starts again)"),
+      number_key<S>("intersection_prob", [](S& c) -> double& { return c.intersection_prob; }, 0, 1,
+                    "P(a crossing road ahead of the ego)"),
+      number_key<S>("area_behind", [](S& c) -> double& { return c.area_behind; }, 0, 1000,
+                    "spawn window behind the ego's path [m]"),
+      number_key<S>("area_ahead", [](S& c) -> double& { return c.area_ahead; }, 1, 1000, "spawn window ahead of it [m]"),
+      number_key<S>("max_range", [](S& c) -> double& { return c.max_range; }, 1, 1000,
+                    "ground truth kept within this bird's-eye-view range of the sensor [m]"),
+      number_key<S>("sensor_height", [](S& c) -> double& { return c.sensor_height; }, 0, 10, "LiDAR above ground [m]"),
+      number_key<S>("turn_prob", [](S& c) -> double& { return c.turn_prob; }, 0, 1,
+                    "P(a moving vehicle turns at the intersection)"),
+      number_key<S>("lane_change_prob", [](S& c) -> double& { return c.lane_change_prob; }, 0, 1,
+                    "P(a moving vehicle changes lanes)"),
+      number_key<S>("stop_and_go_prob", [](S& c) -> double& { return c.stop_and_go_prob; }, 0, 1,
+                    "P(a moving vehicle stops and starts again)"),
+      number_key<S>("crossing_prob", [](S& c) -> double& { return c.crossing_prob; }, 0, 1,
+                    "P(a pedestrian crosses the road)"),
+      int_key<S>("parallel_pairs", [](S& c) -> int& { return c.parallel_pairs; }, 0, 1000,
+                 "identity-switch traps per scene: same-class vehicles side by side in adjacent lanes"),
+      int_key<S>("crossing_pairs", [](S& c) -> int& { return c.crossing_pairs; }, 0, 1000,
+                 "identity-switch traps per scene: pedestrians walking into each other on one line"),
+      number_key<S>("kitti_dontcare_range", [](S& c) -> double& { return c.kitti_dontcare_range; }, 0, 1000,
+                    "KITTI writer: objects farther than this are DontCare regions [m]"),
+  };
+  return keys;
 }
 
-std::vector<std::pair<std::string, double>> weights(const YAML::Node& n, const std::string& key, const Ctx& c) {
-  std::vector<std::pair<std::string, double>> out;
-  if (!n[key]) return out;
-  if (!n[key].IsMap()) c.fail(key, "expected a mapping of name: weight");
-  double sum = 0;
-  for (const auto& kv : n[key]) {
-    const std::string name = as<std::string>(kv.first, c, key);
-    const double w = as<double>(kv.second, c, key + "." + name);
-    if (!std::isfinite(w) || w < 0) c.fail(key + "." + name, "weight must be >= 0");
-    out.emplace_back(name, w);
-    sum += w;
-  }
-  if (sum <= 0) c.fail(key, "weights sum to 0");
-  return out;
+// One entry of `sim.classes`.
+const ConfigKeys<C>& class_keys() {
+  static const ConfigKeys<C> keys = {
+      string_key<C>("name", [](C& k) -> std::string& { return k.name; }, "class name", "",
+                    "the ground-truth class (required; normalised as preset labels are)"),
+      number_key<C>("weight", [](C& k) -> double& { return k.weight; }, 0, 1e6, "relative frequency among spawned objects"),
+      enum_key<C, MotionKind>("motion", [](C& k) -> MotionKind& { return k.motion; },
+                              {{motion_name(MotionKind::Vehicle), MotionKind::Vehicle},
+                               {motion_name(MotionKind::Cyclist), MotionKind::Cyclist},
+                               {motion_name(MotionKind::Pedestrian), MotionKind::Pedestrian}},
+                              "how it moves (and where it is placed)"),
+      number_list_key<C>("size", [](C& k) -> auto& { return k.size; }, NumberRange{.min = 0.05}, "mean [l, w, h] [m]"),
+      number_list_key<C>("size_std", [](C& k) -> auto& { return k.size_std; }, NumberRange{.min = 0},
+                         "σ of [l, w, h] [m]"),
+      number_key<C>("speed", [](C& k) -> double& { return k.speed; }, 0, 60, "cruise speed [m/s]"),
+      number_key<C>("speed_std", [](C& k) -> double& { return k.speed_std; }, 0, 30, "[m/s]"),
+      number_key<C>("parked_fraction", [](C& k) -> double& { return k.parked_fraction; }, 0, 1,
+                    "vehicles parked at the curb, pedestrians standing"),
+      weights_key<C>("labels", [](C& k) -> LabelWeights& { return k.labels; },
+                     "what the detector calls it, e.g. {car: 0.6, sedan: 0.2, vehicle: 0.2}; none = {name: 1}"),
+      string_key<C>("kitti_type", [](C& k) -> std::string& { return k.kitti_type; }, "string", "",
+                    "KITTI label_02 type (\"Car\", \"Van\", \"DontCare\"); none = not writable as KITTI"),
+      string_key<C>("v2x_type", [](C& k) -> std::string& { return k.v2x_type; }, "string", "",
+                    "V2X-Seq-SPD type (\"Car\", \"Bus\"); none = the name capitalised"),
+  };
+  return keys;
 }
 
-std::array<double, 3> triple(const YAML::Node& n, const std::string& key, std::array<double, 3> v, const Ctx& c,
-                             double lo) {
-  if (!n[key]) return v;
-  const auto x = as<std::vector<double>>(n[key], c, key);
-  if (x.size() != 3) c.fail(key, "expected [l, w, h]");
-  for (double e : x)
-    if (!std::isfinite(e) || e < lo) c.fail(key, "values must be >= " + std::to_string(lo));
-  return {x[0], x[1], x[2]};
-}
-
-// base/novel/unlisted scalars; unlisted defaults to novel when only base and novel are given.
-PerGroup<double> per_group(const YAML::Node& n, const std::string& key, PerGroup<double> v, const Ctx& c,
-                           double lo, double hi) {
-  if (!n[key]) return v;
-  const YAML::Node g = n[key];
-  check_known_keys(g, c.path, c.section + "." + key, {"base", "novel", "unlisted"});
-  const Ctx sub{c.path, c.section + "." + key};
-  v.base = number(g, "base", v.base, sub, lo, hi);
-  v.novel = number(g, "novel", v.novel, sub, lo, hi);
-  v.unlisted = number(g, "unlisted", g["novel"] && !g["unlisted"] ? v.novel : v.unlisted, sub, lo, hi);
-  return v;
-}
-
-PerGroup<std::vector<double>> per_group_curve(const YAML::Node& n, const std::string& key,
-                                              PerGroup<std::vector<double>> v, size_t knots, const Ctx& c,
-                                              double lo, double hi) {
-  if (n[key]) {
-    const YAML::Node g = n[key];
-    check_known_keys(g, c.path, c.section + "." + key, {"base", "novel", "unlisted"});
-    const Ctx sub{c.path, c.section + "." + key};
-    auto read = [&](const char* k, std::vector<double>& out) {
-      if (g[k]) out = as<std::vector<double>>(g[k], sub, k);
-    };
-    read("base", v.base);
-    read("novel", v.novel);
-    if (g["unlisted"]) read("unlisted", v.unlisted);
-    else if (g["novel"]) v.unlisted = v.novel;
-  }
-  for (auto [name, vec] : {std::pair<const char*, const std::vector<double>*>{"base", &v.base},
-                           {"novel", &v.novel}, {"unlisted", &v.unlisted}}) {
-    const std::string k = key + "." + name;
-    if (vec->size() != knots)
-      c.fail(k, "expected " + std::to_string(knots) + " values (one per range knot), got " +
-                    std::to_string(vec->size()));
-    for (double x : *vec)
-      if (!std::isfinite(x) || x < lo || x > hi) c.fail(k, "values must be in [" + std::to_string(lo) + ", " +
-                                                              std::to_string(hi) + "]");
-  }
-  return v;
-}
-
-MotionKind parse_motion(const std::string& s, const Ctx& c, const std::string& key) {
-  if (s == "vehicle") return MotionKind::Vehicle;
-  if (s == "cyclist") return MotionKind::Cyclist;
-  if (s == "pedestrian") return MotionKind::Pedestrian;
-  c.fail(key, "unknown motion '" + s + "' (vehicle, cyclist, pedestrian)");
-}
-
-SimClass parse_class(const YAML::Node& n, size_t i, const Ctx& parent) {
-  const Ctx c{parent.path, parent.section + ".classes[" + std::to_string(i) + "]"};
-  if (!n.IsMap()) c.fail("name", "expected a mapping");
-  check_known_keys(n, c.path, c.section,
-                   {"name", "weight", "motion", "size", "size_std", "speed", "speed_std", "parked_fraction", "labels",
-                    "kitti_type", "v2x_type"});
-  SimClass k;
-  if (!n["name"]) c.fail("name", "missing");
-  k.name = normalise_label(as<std::string>(n["name"], c, "name"));
-  k.weight = number(n, "weight", k.weight, c, 0, 1e6);
-  if (n["motion"]) k.motion = parse_motion(as<std::string>(n["motion"], c, "motion"), c, "motion");
-  k.size = triple(n, "size", k.size, c, 0.05);
-  k.size_std = triple(n, "size_std", k.size_std, c, 0.0);
-  k.speed = number(n, "speed", k.speed, c, 0, 60);
-  k.speed_std = number(n, "speed_std", k.speed_std, c, 0, 30);
-  k.parked_fraction = number(n, "parked_fraction", k.parked_fraction, c, 0, 1);
-  k.labels = weights(n, "labels", c);
-  if (k.labels.empty()) k.labels = {{k.name, 1.0}};
-  if (n["kitti_type"]) k.kitti_type = as<std::string>(n["kitti_type"], c, "kitti_type");
-  if (n["v2x_type"]) k.v2x_type = as<std::string>(n["v2x_type"], c, "v2x_type");
+// {base, novel, unlisted} of a number or a curve (one value per range knot), each in `range`;
+// unlisted follows novel when only novel is given.
+template <class T>
+ConfigKey<D> per_group_key(std::string name, PerGroup<T> D::*field, NumberRange range, std::string doc) {
+  using G = PerGroup<T>;
+  auto group = [&](std::string g, T G::*member, std::string what) {
+    if constexpr (std::is_same_v<T, double>)
+      return number_key<G>(std::move(g), [member](G& p) -> T& { return p.*member; }, range, std::move(what));
+    else
+      return number_list_key<G>(std::move(g), [member](G& p) -> T& { return p.*member; }, range, std::move(what));
+  };
+  const ConfigKeys<G> groups = {group("base", &G::base, "Base classes"), group("novel", &G::novel, "Novel classes"),
+                                group("unlisted", &G::unlisted, "classes in neither list")};
+  const std::string values = "{base, novel, unlisted}: " + groups.keys().front().values;
+  ConfigKey<D> k = block_key<D>(std::move(name), [field](D& c) -> G& { return c.*field; }, groups, std::move(doc));
+  k.values = values;
+  k.rows = nullptr;  // one row: the three groups share the range
+  k.read = [read = k.read, field](const YAML::Node& n, const KeyContext& at, D& c) {
+    read(n, at, c);
+    if (n["novel"] && !n["unlisted"]) (c.*field).unlisted = (c.*field).novel;
+  };
   return k;
+}
+
+// `detector:`. Table order is the order the keys are read in.
+const ConfigKeys<D>& detector_keys() {
+  static const ConfigKeys<D> keys = {
+      string_key<D>("name", [](D& c) -> std::string& { return c.name; }, "folder name", "",
+                    "detector name (the KITTI / V2X detection folder)"),
+      number_list_key<D>("range_knots", [](D& c) -> auto& { return c.range_knots; }, NumberRange{.min = 0},
+                         "knots of the piecewise-linear curves below, increasing, at least 2 [m]"),
+      per_group_key<std::vector<double>>("recall", &D::recall, NumberRange{.min = 0, .max = 1},
+                                         "P(detect \\| fully visible) at each knot"),
+      per_group_key<std::vector<double>>("center_sigma", &D::center_sigma, NumberRange{.min = 0, .max = 100},
+                                         "σ of the centre noise per axis at each knot [m]"),
+      per_group_key<double>("size_sigma", &D::size_sigma, NumberRange{.min = 0, .max = 1}, "relative σ of l, w, h"),
+      per_group_key<double>("yaw_sigma", &D::yaw_sigma, NumberRange{.min = 0, .max = 3.2}, "[rad]"),
+      per_group_key<double>("yaw_flip", &D::yaw_flip, NumberRange{.min = 0, .max = 1}, "P(yaw + π)"),
+      per_group_key<double>("score_mean", &D::score_mean, NumberRange{.min = -20, .max = 20},
+                            "score = score_max · sigmoid(N(score_mean, score_std) − score_range_slope · range)"),
+      per_group_key<double>("score_std", &D::score_std, NumberRange{.min = 0, .max = 20}, "(see score_mean)"),
+      per_group_key<double>("score_max", &D::score_max, NumberRange{.min = 0, .max = 1}, "(see score_mean)"),
+      number_key<D>("score_range_slope", [](D& c) -> double& { return c.score_range_slope; }, 0, 10,
+                    "on the score's logit [1/m]"),
+      number_key<D>("min_visible", [](D& c) -> double& { return c.min_visible; }, 0, 1,
+                    "objects less visible than this are never detected"),
+      number_key<D>("visibility_power", [](D& c) -> double& { return c.visibility_power; }, 0, 10,
+                    "recall × visible^power"),
+      per_group_key<double>("duplicate_prob", &D::duplicate_prob, NumberRange{.min = 0, .max = 1},
+                            "P(a second box for a detected object)"),
+      number_key<D>("duplicate_offset_sigma", [](D& c) -> double& { return c.duplicate_offset_sigma; }, 0, 100,
+                    "σ of a duplicate's offset per axis [m]"),
+      number_key<D>("duplicate_score_scale", [](D& c) -> double& { return c.duplicate_score_scale; }, 0, 1,
+                    "a duplicate's score relative to its object's"),
+      number_key<D>("false_positives_per_frame", [](D& c) -> double& { return c.false_positives_per_frame; }, 0, 1000,
+                    "Poisson mean"),
+      min_max_key<D, double>("fp_range", &D::fp_range_min, &D::fp_range_max, "[min, max], 0 <= min < max", fp_range_ok,
+                             "expected [min, max] m", "range of false positives [m]"),
+      number_key<D>("fp_fov_deg", [](D& c) -> double& { return c.fp_fov_deg; }, 1, 360,
+                    "false positives lie within ±fov/2 of straight ahead [deg]"),
+      number_key<D>("fp_score_mean", [](D& c) -> double& { return c.fp_score_mean; }, -20, 20,
+                    "a false positive's score, as score_mean"),
+      number_key<D>("fp_score_std", [](D& c) -> double& { return c.fp_score_std; }, 0, 20, "(see fp_score_mean)"),
+      number_key<D>("fp_score_max", [](D& c) -> double& { return c.fp_score_max; }, 0, 1, "(see fp_score_mean)"),
+      weights_key<D>("fp_classes", [](D& c) -> LabelWeights& { return c.fp_classes; },
+                     "sim classes false positives look like (sizes, labels); none = every class at its weight"),
+  };
+  return keys;
+}
+
+SimClass parse_class(const YAML::Node& n, const std::string& path, const std::string& where) {
+  check_known_keys(n, path, where, class_keys().names());
+  if (!n["name"]) throw Error(path + ": " + where + ".name: missing");
+  SimClass k;
+  class_keys().apply(n, path, where, k);
+  k.name = normalise_label(k.name);
+  if (k.labels.empty()) k.labels = {{k.name, 1.0}};
+  return k;
+}
+
+// Each curve has one value per range knot.
+void check_curve(const PerGroup<std::vector<double>>& v, std::size_t knots, const std::string& path,
+                 const std::string& where) {
+  for (auto [group, values] : {std::pair<const char*, const std::vector<double>*>{"base", &v.base},
+                               {"novel", &v.novel}, {"unlisted", &v.unlisted}})
+    if (values->size() != knots)
+      throw Error(path + ": " + where + "." + group + ": expected " + std::to_string(knots) +
+                  " values (one per range knot), got " + std::to_string(values->size()));
 }
 
 }  // namespace
@@ -171,115 +269,56 @@ SimConfig load_sim_config(const DatasetPreset& preset) {
   const std::string& path = preset.path;
   const YAML::Node s = preset.section("sim");
   if (!s) throw Error(path + ": sim: missing section");
-  check_known_keys(s, path, "sim",
-                   {"scenes", "seed", "frames", "frame_rate_hz", "objects", "lanes_per_direction", "lane_width",
-                    "sidewalk_width", "ego_speed", "ego_stop_and_go_prob", "intersection_prob", "area_behind",
-                    "area_ahead", "max_range", "sensor_height", "turn_prob", "lane_change_prob", "stop_and_go_prob",
-                    "crossing_prob", "parallel_pairs", "crossing_pairs", "kitti_dontcare_range", "classes"});
-  const Ctx c{path, "sim"};
+  std::vector<std::string> allowed = scene_keys().names();
+  allowed.push_back("classes");
+  check_known_keys(s, path, "sim", allowed);
   SceneConfig& sc = cfg.scene;
-  sc.scenes = integer(s, "scenes", sc.scenes, c, 1, 1000000);
-  if (s["seed"]) sc.seed = as<uint64_t>(s["seed"], c, "seed");
-  sc.frames = integer(s, "frames", sc.frames, c, 1, 100000);
-  sc.frame_rate_hz = number(s, "frame_rate_hz", sc.frame_rate_hz, c, 0.1, 1000);
-  if (s["objects"]) {
-    const auto v = as<std::vector<int>>(s["objects"], c, "objects");
-    // Objects per scene are simulated and held at once: bounded as nuScenes bounds boxes per sample.
-    if (v.size() != 2 || v[0] < 0 || v[1] < v[0] || v[1] > 500)
-      c.fail("objects", "expected [min, max] with 0 <= min <= max <= 500");
-    sc.objects_min = v[0];
-    sc.objects_max = v[1];
-  }
-  sc.lanes_per_direction = integer(s, "lanes_per_direction", sc.lanes_per_direction, c, 1, 6);
-  sc.lane_width = number(s, "lane_width", sc.lane_width, c, 2, 6);
-  sc.sidewalk_width = number(s, "sidewalk_width", sc.sidewalk_width, c, 1, 20);
-  if (s["ego_speed"]) {
-    const auto v = as<std::vector<double>>(s["ego_speed"], c, "ego_speed");
-    if (v.size() != 2 || v[0] < 0 || v[1] < v[0] || v[1] > 40) c.fail("ego_speed", "expected [min, max] m/s");
-    sc.ego_speed_min = v[0];
-    sc.ego_speed_max = v[1];
-  }
-  sc.ego_stop_and_go_prob = number(s, "ego_stop_and_go_prob", sc.ego_stop_and_go_prob, c, 0, 1);
-  sc.intersection_prob = number(s, "intersection_prob", sc.intersection_prob, c, 0, 1);
-  sc.area_behind = number(s, "area_behind", sc.area_behind, c, 0, 1000);
-  sc.area_ahead = number(s, "area_ahead", sc.area_ahead, c, 1, 1000);
-  sc.max_range = number(s, "max_range", sc.max_range, c, 1, 1000);
-  sc.sensor_height = number(s, "sensor_height", sc.sensor_height, c, 0, 10);
-  sc.turn_prob = number(s, "turn_prob", sc.turn_prob, c, 0, 1);
-  sc.lane_change_prob = number(s, "lane_change_prob", sc.lane_change_prob, c, 0, 1);
-  sc.stop_and_go_prob = number(s, "stop_and_go_prob", sc.stop_and_go_prob, c, 0, 1);
-  sc.crossing_prob = number(s, "crossing_prob", sc.crossing_prob, c, 0, 1);
-  sc.parallel_pairs = integer(s, "parallel_pairs", sc.parallel_pairs, c, 0, 1000);
-  sc.crossing_pairs = integer(s, "crossing_pairs", sc.crossing_pairs, c, 0, 1000);
-  sc.kitti_dontcare_range = number(s, "kitti_dontcare_range", sc.kitti_dontcare_range, c, 0, 1000);
+  scene_keys().apply(s, path, "sim", sc);
   if (!s["classes"] || !s["classes"].IsSequence() || s["classes"].size() == 0)
-    c.fail("classes", "expected a non-empty list of classes");
+    throw Error(path + ": sim.classes: expected a non-empty list of classes");
   for (size_t i = 0; i < s["classes"].size(); ++i) {
-    SimClass k = parse_class(s["classes"][i], i, c);
-    if (find_class(sc, k.name)) c.fail("classes[" + std::to_string(i) + "].name", "duplicate class '" + k.name + "'");
+    const std::string where = "sim.classes[" + std::to_string(i) + "]";
+    SimClass k = parse_class(s["classes"][i], path, where);
+    if (find_class(sc, k.name)) throw Error(path + ": " + where + ".name: duplicate class '" + k.name + "'");
     sc.classes.push_back(std::move(k));
   }
   double wsum = 0;
   for (const auto& k : sc.classes) wsum += k.weight;
-  if (wsum <= 0) c.fail("classes", "class weights sum to 0");
+  if (wsum <= 0) throw Error(path + ": sim.classes: class weights sum to 0");
 
-  const YAML::Node d = preset.section("detector");
-  DetectorConfig& dc = cfg.detector;
-  // Defaults: the shape of an open-vocabulary detector on LiDAR+camera (recall and precision
-  // fall with range; Novel classes are found less often, placed worse and scored lower).
-  dc.recall = {{0.95, 0.92, 0.82, 0.62, 0.40}, {0.70, 0.60, 0.45, 0.28, 0.15}, {0.60, 0.50, 0.38, 0.22, 0.10}};
-  dc.center_sigma = {{0.08, 0.15, 0.28, 0.45, 0.65}, {0.20, 0.35, 0.60, 0.90, 1.20}, {0.25, 0.40, 0.70, 1.00, 1.30}};
-  if (d) {
-    check_known_keys(d, path, "detector",
-                     {"name", "range_knots", "recall", "center_sigma", "size_sigma", "yaw_sigma", "yaw_flip",
-                      "score_mean", "score_std", "score_max", "score_range_slope", "min_visible", "visibility_power",
-                      "duplicate_prob", "duplicate_offset_sigma", "duplicate_score_scale", "false_positives_per_frame",
-                      "fp_range", "fp_fov_deg", "fp_score_mean", "fp_score_std", "fp_score_max", "fp_classes"});
-    const Ctx e{path, "detector"};
-    if (d["name"]) dc.name = as<std::string>(d["name"], e, "name");
-    if (dc.name.empty() || dc.name.find('/') != std::string::npos) e.fail("name", "must be a plain folder name");
-    if (d["range_knots"]) {
-      dc.range_knots = as<std::vector<double>>(d["range_knots"], e, "range_knots");
-      if (dc.range_knots.size() < 2) e.fail("range_knots", "need at least 2 knots");
-      for (size_t i = 0; i < dc.range_knots.size(); ++i)
-        if (!std::isfinite(dc.range_knots[i]) || dc.range_knots[i] < 0 ||
-            (i > 0 && dc.range_knots[i] <= dc.range_knots[i - 1]))
-          e.fail("range_knots", "must be increasing and >= 0");
-    }
-    const size_t nk = dc.range_knots.size();
-    dc.recall = per_group_curve(d, "recall", dc.recall, nk, e, 0, 1);
-    dc.center_sigma = per_group_curve(d, "center_sigma", dc.center_sigma, nk, e, 0, 100);
-    dc.size_sigma = per_group(d, "size_sigma", dc.size_sigma, e, 0, 1);
-    dc.yaw_sigma = per_group(d, "yaw_sigma", dc.yaw_sigma, e, 0, 3.2);
-    dc.yaw_flip = per_group(d, "yaw_flip", dc.yaw_flip, e, 0, 1);
-    dc.score_mean = per_group(d, "score_mean", dc.score_mean, e, -20, 20);
-    dc.score_std = per_group(d, "score_std", dc.score_std, e, 0, 20);
-    dc.score_max = per_group(d, "score_max", dc.score_max, e, 0, 1);
-    dc.score_range_slope = number(d, "score_range_slope", dc.score_range_slope, e, 0, 10);
-    dc.min_visible = number(d, "min_visible", dc.min_visible, e, 0, 1);
-    dc.visibility_power = number(d, "visibility_power", dc.visibility_power, e, 0, 10);
-    dc.duplicate_prob = per_group(d, "duplicate_prob", dc.duplicate_prob, e, 0, 1);
-    dc.duplicate_offset_sigma = number(d, "duplicate_offset_sigma", dc.duplicate_offset_sigma, e, 0, 100);
-    dc.duplicate_score_scale = number(d, "duplicate_score_scale", dc.duplicate_score_scale, e, 0, 1);
-    dc.false_positives_per_frame = number(d, "false_positives_per_frame", dc.false_positives_per_frame, e, 0, 1000);
-    if (d["fp_range"]) {
-      const auto v = as<std::vector<double>>(d["fp_range"], e, "fp_range");
-      if (v.size() != 2 || v[0] < 0 || v[1] <= v[0]) e.fail("fp_range", "expected [min, max] m");
-      dc.fp_range_min = v[0];
-      dc.fp_range_max = v[1];
-    }
-    dc.fp_fov_deg = number(d, "fp_fov_deg", dc.fp_fov_deg, e, 1, 360);
-    dc.fp_score_mean = number(d, "fp_score_mean", dc.fp_score_mean, e, -20, 20);
-    dc.fp_score_std = number(d, "fp_score_std", dc.fp_score_std, e, 0, 20);
-    dc.fp_score_max = number(d, "fp_score_max", dc.fp_score_max, e, 0, 1);
-    dc.fp_classes = weights(d, "fp_classes", e);
+  DetectorConfig& dc = cfg.detector;  // the struct's defaults, then the section's keys
+  if (const YAML::Node d = preset.section("detector")) {
+    auto fail = [&](const std::string& key, const std::string& msg) { return Error(path + ": detector." + key + ": " + msg); };
+    detector_keys().apply_block(d, path, "detector", dc);
+    if (dc.name.empty() || dc.name.find('/') != std::string::npos) throw fail("name", "must be a plain folder name");
+    if (dc.range_knots.size() < 2) throw fail("range_knots", "need at least 2 knots");
+    for (size_t i = 1; i < dc.range_knots.size(); ++i)
+      if (dc.range_knots[i] <= dc.range_knots[i - 1]) throw fail("range_knots", "must be increasing and >= 0");
+    check_curve(dc.recall, dc.range_knots.size(), path, "detector.recall");
+    check_curve(dc.center_sigma, dc.range_knots.size(), path, "detector.center_sigma");
     for (const auto& [name, w] : dc.fp_classes)
-      if (!find_class(sc, normalise_label(name))) e.fail("fp_classes." + name, "not a class of sim.classes");
+      if (!find_class(sc, normalise_label(name))) throw fail("fp_classes." + name, "not a class of sim.classes");
     for (auto& [name, w] : dc.fp_classes) name = normalise_label(name);
   }
   if (dc.fp_classes.empty())
     for (const auto& k : sc.classes) dc.fp_classes.emplace_back(k.name, k.weight);
   return cfg;
+}
+
+std::string format_sim_config(const SimConfig& c) {
+  std::string o = "sim:\n" + scene_keys().write(c.scene, "  ") + "  classes:\n";
+  for (const auto& k : c.scene.classes) o += "    - {" + class_keys().write_inline(k) + "}\n";
+  return o + "detector:\n" + detector_keys().write(c.detector, "  ");
+}
+
+std::string sim_scene_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + scene_keys().reference_rows() +
+         reference_row("classes", "list of class mappings", "(none)", "the kinds of object placed (required, non-empty)") +
+         class_keys().reference_rows("classes[].");
+}
+
+std::string sim_detector_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + detector_keys().reference_rows();
 }
 
 }  // namespace nova::sim

@@ -70,8 +70,14 @@ struct PerGroup {
 struct DetectorConfig {
   std::string name = "sim_ov";       // detector name (KITTI/V2X detection folder)
   std::vector<double> range_knots{0, 20, 40, 60, 80};  // [m], knots of the piecewise-linear curves
-  PerGroup<std::vector<double>> recall;        // P(detect | fully visible) at each knot
-  PerGroup<std::vector<double>> center_sigma;  // σ of centre noise per axis at each knot [m]
+  // The defaults are the shape of an open-vocabulary detector on LiDAR+camera: recall and
+  // precision fall with range; Novel classes are found less often, placed worse and scored lower.
+  PerGroup<std::vector<double>> recall{{0.95, 0.92, 0.82, 0.62, 0.40},  // P(detect | fully visible) at each knot
+                                       {0.70, 0.60, 0.45, 0.28, 0.15},
+                                       {0.60, 0.50, 0.38, 0.22, 0.10}};
+  PerGroup<std::vector<double>> center_sigma{{0.08, 0.15, 0.28, 0.45, 0.65},  // σ of centre noise per axis at each knot [m]
+                                             {0.20, 0.35, 0.60, 0.90, 1.20},
+                                             {0.25, 0.40, 0.70, 1.00, 1.30}};
   PerGroup<double> size_sigma{0.04, 0.10, 0.12};   // relative σ of l, w, h
   PerGroup<double> yaw_sigma{0.05, 0.15, 0.2};     // [rad]
   PerGroup<double> yaw_flip{0.02, 0.10, 0.12};     // P(yaw + π)
@@ -100,6 +106,11 @@ struct SimConfig {
 
 // Reads `sim:` and `detector:` from a preset; throws nova::Error naming "path: section.key".
 SimConfig load_sim_config(const DatasetPreset& preset);
+// The settings as `sim:` and `detector:` sections (they parse back to the same settings).
+std::string format_sim_config(const SimConfig& config);
+// The keys' reference tables (Markdown), for `nova config keys`.
+std::string sim_scene_reference();
+std::string sim_detector_reference();
 
 // The class table by name; nullptr when absent.
 const SimClass* find_class(const SceneConfig& c, const std::string& name);
