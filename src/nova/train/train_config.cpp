@@ -1,52 +1,165 @@
 #include "nova/train/train_config.hpp"
 
 #include "nova/core/error.hpp"
+#include "nova/data/config_keys.hpp"
 
 namespace nova::train {
 
 namespace {
 
-const std::vector<std::string> kOptimKeys = {"lr_lm",  "lr_head",      "weight_decay", "warmup",
-                                             "clip",   "batch",        "accumulation", "epochs",
-                                             "max_samples_per_epoch", "quality_weight"};
+using T = TrainConfig;
+using M = MiningConfig;
+using O = OptimConfig;
+using A = ScratchArch;
 
-void parse_optim(const YAML::Node& n, const std::string& path, const std::string& section, OptimConfig& o,
-                 const std::vector<std::string>& extra_keys) {
-  if (!n) return;
-  std::vector<std::string> keys = kOptimKeys;
-  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
-  check_known_keys(n, path, section, keys);
-  read_optional(n, "lr_lm", o.lr_lm, path, section);
-  read_optional(n, "lr_head", o.lr_head, path, section);
-  read_optional(n, "weight_decay", o.weight_decay, path, section);
-  read_optional(n, "warmup", o.warmup, path, section);
-  read_optional(n, "clip", o.clip, path, section);
-  read_optional(n, "batch", o.batch, path, section);
-  read_optional(n, "accumulation", o.accumulation, path, section);
-  read_optional(n, "epochs", o.epochs, path, section);
-  int max_samples = static_cast<int>(o.max_samples_per_epoch);
-  read_optional(n, "max_samples_per_epoch", max_samples, path, section);
-  o.max_samples_per_epoch = max_samples;
-  read_optional(n, "quality_weight", o.quality_weight, path, section);
-  auto bad = [&](const std::string& key, const std::string& why) {
-    return Error(path + ": " + section + "." + key + ": " + why);
+// train.match: how a detection is tied to ground truth (its training label).
+const ConfigKeys<M>& match_keys() {
+  static const ConfigKeys<M> keys = {
+      enum_key<M, MatchMetric>("metric", [](M& m) -> MatchMetric& { return m.match_metric; },
+                               {{"iou_3d", MatchMetric::Iou3d}, {"centre_distance", MatchMetric::CentreDistance}},
+                               "3D IoU >= iou, or bird's-eye-view centre distance <= distance"),
+      number_key<M>("iou", [](M& m) -> double& { return m.match_iou; }, -kNoMax, kNoMax, "[IoU] for iou_3d"),
+      number_key<M>("distance", [](M& m) -> double& { return m.match_distance; }, -kNoMax, kNoMax,
+                    "[m] for centre_distance"),
+      bool_key<M>("same_class", [](M& m) -> bool& { return m.match_same_class; },
+                  "tie a detection only to ground truth of its own label; false: a car called \"truck\" is still the car"),
   };
-  if (!(o.lr_lm >= 0) || !(o.lr_head >= 0)) throw bad("lr_lm", "learning rates must be >= 0");
-  if (!(o.weight_decay >= 0)) throw bad("weight_decay", "must be >= 0");
-  if (!(o.warmup >= 0 && o.warmup <= 1)) throw bad("warmup", "must be in [0, 1]");
-  if (o.batch < 1) throw bad("batch", "must be >= 1");
-  if (o.accumulation < 1) throw bad("accumulation", "must be >= 1");
-  if (o.epochs < 1) throw bad("epochs", "must be >= 1");
-  if (o.max_samples_per_epoch < 0) throw bad("max_samples_per_epoch", "must be >= 0");
-  if (!(o.quality_weight >= 0)) throw bad("quality_weight", "must be >= 0");
+  return keys;
 }
 
-nlohmann::json optim_json(const OptimConfig& o) {
-  return {{"lr_lm", o.lr_lm},       {"lr_head", o.lr_head},   {"weight_decay", o.weight_decay},
-          {"warmup", o.warmup},     {"clip", o.clip},         {"batch", o.batch},
-          {"accumulation", o.accumulation}, {"epochs", o.epochs},
-          {"max_samples_per_epoch", o.max_samples_per_epoch}, {"quality_weight", o.quality_weight}};
+// train.ratios: how often each kind of pair is drawn (normalised; need not sum to 1).
+const ConfigKeys<M>& ratio_keys() {
+  static const ConfigKeys<M> keys = {
+      number_key<M>("positive", [](M& m) -> double& { return m.ratio_positive; }, 0, kNoMax,
+                    "the track's own next box, jittered"),
+      number_key<M>("hard", [](M& m) -> double& { return m.ratio_hard; }, 0, kNoMax,
+                    "one of the hard_k nearest other identities"),
+      number_key<M>("local", [](M& m) -> double& { return m.ratio_local; }, 0, kNoMax,
+                    "any other identity within local_radius"),
+      number_key<M>("random", [](M& m) -> double& { return m.ratio_random; }, 0, kNoMax, "any other identity"),
+      number_key<M>("on_policy", [](M& m) -> double& { return m.ratio_on_policy; }, 0, 1000,
+                    "pairs the kinematic tracker itself asks about on the training sequences, labelled by GT (ours)"),
+  };
+  return keys;
 }
+
+// train.jitter: σ of the noise on positives' boxes.
+const ConfigKeys<M>& jitter_keys() {
+  static const ConfigKeys<M> keys = {
+      number_key<M>("centre", [](M& m) -> double& { return m.jitter_centre; }, 0, kNoMax, "on each centre axis [m]"),
+      number_key<M>("size", [](M& m) -> double& { return m.jitter_size; }, 0, kNoMax, "on l, w, h [m]"),
+      number_key<M>("yaw", [](M& m) -> double& { return m.jitter_yaw; }, 0, kNoMax, "[rad]"),
+  };
+  return keys;
+}
+
+// `train:` (besides lora and scratch). Table order is the order the keys are read in.
+const ConfigKeys<T>& train_keys() {
+  static const ConfigKeys<T> keys = {
+      int_key<T>("seed", [](T& c) -> uint64_t& { return c.mining.seed; }, 0, "seed of the sample miner and the model"),
+      enum_key<T, BoxSource>("source", [](T& c) -> BoxSource& { return c.mining.source; },
+                             {{"detections", BoxSource::Detections}, {"gt", BoxSource::GroundTruth}},
+                             "boxes of the pairs: detections tied to ground truth, or jittered ground-truth boxes"),
+      string_key<T>("detector", [](T& c) -> std::string& { return c.detector; }, "folder name", "",
+                    "the detection folder the pairs come from"),
+      block_key<T>("match", [](T& c) -> M& { return c.mining; }, match_keys(),
+                   "how a detection is tied to ground truth (its training label)"),
+      int_key<T>("history_length", [](T& c) -> int& { return c.mining.history_length; }, 1,
+                 "L, observations shown before the candidate"),
+      int_key<T>("max_history_gap", [](T& c) -> int& { return c.mining.max_history_gap; }, 1,
+                 "a history older than this before the candidate is a dead track [frames]"),
+      block_key<T>("ratios", [](T& c) -> M& { return c.mining; }, ratio_keys(),
+                   "how often each kind of pair is drawn (normalised)"),
+      int_key<T>("hard_k", [](T& c) -> int& { return c.mining.hard_k; }, 1,
+                 "a hard negative is drawn among this many nearest other identities"),
+      number_key<T>("local_radius", [](T& c) -> double& { return c.mining.local_radius; }, -kNoMax, kNoMax,
+                    "a local negative lies within this centre distance [m]"),
+      block_key<T>("jitter", [](T& c) -> M& { return c.mining; }, jitter_keys(), "σ of the noise on positives' boxes"),
+      bool_key<T>("hybrid_prompting", [](T& c) -> bool& { return c.mining.hybrid_prompting; },
+                  "Novel and unlisted labels shown as Unknown"),
+      enum_key<T, model::GeometryFrame>(
+          "geometry_frame", [](T& c) -> model::GeometryFrame& { return c.mining.geometry_frame; },
+          enum_words({model::GeometryFrame::Absolute, model::GeometryFrame::TrackRelative}),
+          "frame of the Geometry Encoder's features: absolute (the release) or relative to the track's last box (ours)"),
+      number_key<T>("gt_score", [](T& c) -> double& { return c.mining.gt_score; }, -kNoMax, kNoMax,
+                    "detector score given to ground-truth boxes (source: gt)"),
+      string_list_key<T>("train_sequences", [](T& c) -> std::vector<std::string>& { return c.train_sequences; },
+                         "sequences trained on; empty = every sequence not in val_sequences"),
+      string_list_key<T>("val_sequences", [](T& c) -> std::vector<std::string>& { return c.val_sequences; },
+                         "sequences validated on"),
+      int_key<T>("val_samples", [](T& c) -> long& { return c.val_samples; }, 0, "pairs drawn for each validation"),
+  };
+  return keys;
+}
+
+// The optimiser keys of train.lora and train.scratch (each with its own defaults).
+const ConfigKeys<O>& optim_keys() {
+  static const ConfigKeys<O> keys = {
+      number_key<O>("lr_lm", [](O& o) -> double& { return o.lr_lm; }, 0, kNoMax,
+                    "learning rate of the decoder's trained parameters"),
+      number_key<O>("lr_head", [](O& o) -> double& { return o.lr_head; }, 0, kNoMax,
+                    "learning rate of the Geometry Encoder and the quality head"),
+      number_key<O>("weight_decay", [](O& o) -> double& { return o.weight_decay; }, 0, kNoMax, "AdamW decoupled decay"),
+      number_key<O>("warmup", [](O& o) -> double& { return o.warmup; }, 0, 1,
+                    "share of the optimiser steps with linear warm-up (then cosine to 0)"),
+      number_key<O>("clip", [](O& o) -> double& { return o.clip; }, -kNoMax, kNoMax,
+                    "global gradient-norm clip; <= 0 = off"),
+      int_key<O>("batch", [](O& o) -> int& { return o.batch; }, 1, "samples per forward (micro-batch)"),
+      int_key<O>("accumulation", [](O& o) -> int& { return o.accumulation; }, 1, "micro-batches per optimiser step"),
+      int_key<O>("epochs", [](O& o) -> int& { return o.epochs; }, 1, "passes over the anchors"),
+      int_key<O>("max_samples_per_epoch", [](O& o) -> long& { return o.max_samples_per_epoch; }, 0,
+                 "0 = every anchor once per epoch"),
+      number_key<O>("quality_weight", [](O& o) -> double& { return o.quality_weight; }, 0, kNoMax,
+                    "loss = cross-entropy + quality_weight · MSE of the quality head"),
+  };
+  return keys;
+}
+
+// train.lora's own keys (with the optimiser keys).
+const ConfigKeys<T>& lora_keys() {
+  static const ConfigKeys<T> keys = {
+      int_key<T>("r", [](T& c) -> int& { return c.lora_r; }, 1, "LoRA rank (on q, k, v, o; the base is frozen)"),
+      number_key<T>("alpha", [](T& c) -> double& { return c.lora_alpha; }, -kNoMax, kNoMax, "LoRA scale α"),
+      number_key<T>("dropout", [](T& c) -> double& { return c.lora_dropout; },
+                    NumberRange{.min = 0, .max = 1, .open_max = true}, "LoRA dropout"),
+  };
+  return keys;
+}
+
+// train.scratch's model shape (with the optimiser keys).
+const ConfigKeys<A>& arch_keys() {
+  static const ConfigKeys<A> keys = {
+      int_key<A>("hidden_size", [](A& a) -> int& { return a.hidden_size; }, 1, "decoder width"),
+      int_key<A>("num_layers", [](A& a) -> int& { return a.num_layers; }, 1, "decoder layers"),
+      int_key<A>("num_heads", [](A& a) -> int& { return a.num_heads; }, 1, "attention heads (divide hidden_size)"),
+      int_key<A>("num_kv_heads", [](A& a) -> int& { return a.num_kv_heads; }, 1, "key/value heads (divide num_heads)"),
+      int_key<A>("intermediate_size", [](A& a) -> int& { return a.intermediate_size; }, 1, "MLP width"),
+      int_key<A>("vocab_size", [](A& a) -> int& { return a.vocab_size; }, 300,
+                 "byte-level BPE vocabulary: 256 bytes + merges + `<box>`"),
+  };
+  return keys;
+}
+
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+nlohmann::json to_json(const ConfigValue& value) {
+  return std::visit(
+      [](const auto& v) -> nlohmann::json {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, ConfigFields>) {
+          nlohmann::json j = nlohmann::json::object();
+          for (const auto& [name, x] : v) j[name] = to_json(x);
+          return j;
+        } else {
+          return v;
+        }
+      },
+      value.v);
+}
+
+nlohmann::json to_json(const ConfigFields& fields) { return to_json(ConfigValue{fields}); }
 
 }  // namespace
 
@@ -55,143 +168,50 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
   const YAML::Node n = preset.section("train");
   if (!n) return c;
   const std::string& path = preset.path;
-  const std::string sec = "train";
-  check_known_keys(n, path, sec,
-                   {"seed", "source", "detector", "match", "history_length", "max_history_gap", "ratios", "hard_k",
-                    "local_radius", "jitter", "hybrid_prompting", "geometry_frame", "gt_score", "train_sequences", "val_sequences",
-                    "val_samples", "lora", "scratch"});
-  MiningConfig& m = c.mining;
-  int seed = 0;
-  read_optional(n, "seed", seed, path, sec);
-  if (seed < 0) throw Error(path + ": train.seed: must be >= 0");
-  m.seed = static_cast<uint64_t>(seed);
-  std::string source = "detections";
-  read_optional(n, "source", source, path, sec);
-  if (source == "detections")
-    m.source = BoxSource::Detections;
-  else if (source == "gt")
-    m.source = BoxSource::GroundTruth;
-  else
-    throw Error(path + ": train.source: '" + source + "' is not one of detections, gt");
-  read_optional(n, "detector", c.detector, path, sec);
-  if (const YAML::Node mt = n["match"]) {
-    check_known_keys(mt, path, "train.match", {"metric", "iou", "distance", "same_class"});
-    std::string metric = "iou_3d";
-    read_optional(mt, "metric", metric, path, "train.match");
-    if (metric == "iou_3d")
-      m.match_metric = MatchMetric::Iou3d;
-    else if (metric == "centre_distance")
-      m.match_metric = MatchMetric::CentreDistance;
-    else
-      throw Error(path + ": train.match.metric: '" + metric + "' is not one of iou_3d, centre_distance");
-    read_optional(mt, "iou", m.match_iou, path, "train.match");
-    read_optional(mt, "distance", m.match_distance, path, "train.match");
-    read_optional(mt, "same_class", m.match_same_class, path, "train.match");
-  }
-  read_optional(n, "history_length", m.history_length, path, sec);
-  read_optional(n, "max_history_gap", m.max_history_gap, path, sec);
-  if (m.history_length < 1) throw Error(path + ": train.history_length: must be >= 1");
-  if (m.max_history_gap < 1) throw Error(path + ": train.max_history_gap: must be >= 1");
-  if (const YAML::Node r = n["ratios"]) {
-    check_known_keys(r, path, "train.ratios", {"positive", "hard", "local", "random", "on_policy"});
-    read_optional(r, "positive", m.ratio_positive, path, "train.ratios");
-    read_optional(r, "hard", m.ratio_hard, path, "train.ratios");
-    read_optional(r, "local", m.ratio_local, path, "train.ratios");
-    read_optional(r, "random", m.ratio_random, path, "train.ratios");
-    read_optional(r, "on_policy", m.ratio_on_policy, path, "train.ratios");
-    if (!(m.ratio_on_policy >= 0 && m.ratio_on_policy <= 1000)) throw Error(path + ": train.ratios.on_policy: must be in [0, 1000]");
-    for (double v : {m.ratio_positive, m.ratio_hard, m.ratio_local, m.ratio_random})
-      if (!(v >= 0)) throw Error(path + ": train.ratios: every ratio must be >= 0");
-  }
-  read_optional(n, "hard_k", m.hard_k, path, sec);
-  if (m.hard_k < 1) throw Error(path + ": train.hard_k: must be >= 1");
-  read_optional(n, "local_radius", m.local_radius, path, sec);
-  if (const YAML::Node j = n["jitter"]) {
-    check_known_keys(j, path, "train.jitter", {"centre", "size", "yaw"});
-    read_optional(j, "centre", m.jitter_centre, path, "train.jitter");
-    read_optional(j, "size", m.jitter_size, path, "train.jitter");
-    read_optional(j, "yaw", m.jitter_yaw, path, "train.jitter");
-    for (double v : {m.jitter_centre, m.jitter_size, m.jitter_yaw})
-      if (!(v >= 0)) throw Error(path + ": train.jitter: σ must be >= 0");
-  }
-  read_optional(n, "hybrid_prompting", m.hybrid_prompting, path, sec);
-  if (n["geometry_frame"]) {
-    std::string f;
-    read_optional(n, "geometry_frame", f, path, sec);
-    m.geometry_frame = model::parse_geometry_frame(f, path + ": train.geometry_frame");
-  }
-  read_optional(n, "gt_score", m.gt_score, path, sec);
-  read_optional(n, "train_sequences", c.train_sequences, path, sec);
-  read_optional(n, "val_sequences", c.val_sequences, path, sec);
-  int val_samples = static_cast<int>(c.val_samples);
-  read_optional(n, "val_samples", val_samples, path, sec);
-  if (val_samples < 0) throw Error(path + ": train.val_samples: must be >= 0");
-  c.val_samples = val_samples;
+  check_known_keys(n, path, "train", joined(train_keys().names(), {"lora", "scratch"}));
+  train_keys().apply(n, path, "train", c);
   if (const YAML::Node l = n["lora"]) {
-    parse_optim(l, path, "train.lora", c.lora_optim, {"r", "alpha", "dropout"});
-    read_optional(l, "r", c.lora_r, path, "train.lora");
-    read_optional(l, "alpha", c.lora_alpha, path, "train.lora");
-    read_optional(l, "dropout", c.lora_dropout, path, "train.lora");
-    if (c.lora_r < 1) throw Error(path + ": train.lora.r: must be >= 1");
-    if (!(c.lora_dropout >= 0 && c.lora_dropout < 1)) throw Error(path + ": train.lora.dropout: must be in [0, 1)");
+    check_known_keys(l, path, "train.lora", joined(optim_keys().names(), lora_keys().names()));
+    optim_keys().apply(l, path, "train.lora", c.lora_optim);
+    lora_keys().apply(l, path, "train.lora", c);
   }
   if (const YAML::Node sc = n["scratch"]) {
-    const std::string ss = "train.scratch";
-    parse_optim(sc, path, ss, c.scratch_optim,
-                {"hidden_size", "num_layers", "num_heads", "num_kv_heads", "intermediate_size", "vocab_size"});
-    ScratchArch& a = c.scratch_arch;
-    read_optional(sc, "hidden_size", a.hidden_size, path, ss);
-    read_optional(sc, "num_layers", a.num_layers, path, ss);
-    read_optional(sc, "num_heads", a.num_heads, path, ss);
-    read_optional(sc, "num_kv_heads", a.num_kv_heads, path, ss);
-    read_optional(sc, "intermediate_size", a.intermediate_size, path, ss);
-    read_optional(sc, "vocab_size", a.vocab_size, path, ss);
-    for (int v : {a.hidden_size, a.num_layers, a.num_heads, a.num_kv_heads, a.intermediate_size})
-      if (v < 1) throw Error(path + ": train.scratch: model sizes must be >= 1");
+    check_known_keys(sc, path, "train.scratch", joined(optim_keys().names(), arch_keys().names()));
+    optim_keys().apply(sc, path, "train.scratch", c.scratch_optim);
+    arch_keys().apply(sc, path, "train.scratch", c.scratch_arch);
+    const ScratchArch& a = c.scratch_arch;
     if (a.hidden_size % a.num_heads != 0 || a.num_heads % a.num_kv_heads != 0)
       throw Error(path + ": train.scratch: num_heads must divide hidden_size and num_kv_heads num_heads");
-    if (a.vocab_size < 300) throw Error(path + ": train.scratch.vocab_size: must be >= 300");
   }
   return c;
 }
 
 nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
-  const MiningConfig& m = c.mining;
-  nlohmann::json j;
+  nlohmann::json j = to_json(train_keys().values(c));
   j["method"] = method == TrainMethod::Lora ? "lora" : "full";
-  j["seed"] = m.seed;
-  j["source"] = m.source == BoxSource::Detections ? "detections" : "gt";
-  j["detector"] = c.detector;
-  j["match"] = {{"metric", m.match_metric == MatchMetric::Iou3d ? "iou_3d" : "centre_distance"},
-                {"iou", m.match_iou},
-                {"distance", m.match_distance},
-                {"same_class", m.match_same_class}};
-  j["history_length"] = m.history_length;
-  j["max_history_gap"] = m.max_history_gap;
-  j["ratios"] = {{"positive", m.ratio_positive}, {"hard", m.ratio_hard}, {"local", m.ratio_local},
-                 {"random", m.ratio_random}, {"on_policy", m.ratio_on_policy}};
-  j["hard_k"] = m.hard_k;
-  j["local_radius"] = m.local_radius;
-  j["jitter"] = {{"centre", m.jitter_centre}, {"size", m.jitter_size}, {"yaw", m.jitter_yaw}};
-  j["hybrid_prompting"] = m.hybrid_prompting;
-  j["geometry_frame"] = model::to_string(m.geometry_frame);
-  j["gt_score"] = m.gt_score;
-  j["train_sequences"] = c.train_sequences;
-  j["val_sequences"] = c.val_sequences;
-  j["val_samples"] = c.val_samples;
   if (method == TrainMethod::Lora) {
-    j["lora"] = optim_json(c.lora_optim);
-    j["lora"]["r"] = c.lora_r;
-    j["lora"]["alpha"] = c.lora_alpha;
-    j["lora"]["dropout"] = c.lora_dropout;
+    j["lora"] = to_json(optim_keys().values(c.lora_optim));
+    j["lora"].update(to_json(lora_keys().values(c)));
   } else {
-    j["scratch"] = optim_json(c.scratch_optim);
-    const ScratchArch& a = c.scratch_arch;
-    j["scratch"]["arch"] = {{"hidden_size", a.hidden_size}, {"num_layers", a.num_layers}, {"num_heads", a.num_heads},
-                            {"num_kv_heads", a.num_kv_heads}, {"intermediate_size", a.intermediate_size},
-                            {"vocab_size", a.vocab_size}};
+    j["scratch"] = to_json(optim_keys().values(c.scratch_optim));
+    j["scratch"]["arch"] = to_json(arch_keys().values(c.scratch_arch));
   }
   return j;
+}
+
+std::string format_train_config(const TrainConfig& c) {
+  return "train:\n" + train_keys().write(c, "  ") + "  lora: {" + optim_keys().write_inline(c.lora_optim) + ", " +
+         lora_keys().write_inline(c) + "}\n  scratch: {" + optim_keys().write_inline(c.scratch_optim) + ", " +
+         arch_keys().write_inline(c.scratch_arch) + "}\n";
+}
+
+std::string train_config_reference() {
+  const TrainConfig defaults;
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + train_keys().reference_rows() +
+         block_reference_row("lora", "LoRA on a pretrained `--init` (the release): the adapter, and the optimiser") +
+         lora_keys().reference_rows("lora.") + optim_keys().reference_rows("lora.", defaults.lora_optim) +
+         block_reference_row("scratch", "a small model from scratch (no `--init`): every weight trains") +
+         optim_keys().reference_rows("scratch.", defaults.scratch_optim) + arch_keys().reference_rows("scratch.");
 }
 
 }  // namespace nova::train

@@ -89,5 +89,9 @@ TrainConfig parse_train_config(const DatasetPreset& preset);
 // The configuration as JSON (printed at the start of a run, stored in checkpoints to refuse a
 // resume under a different configuration).
 nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method);
+// The configuration as a `train:` section (it parses back to the same settings).
+std::string format_train_config(const TrainConfig& c);
+// The keys' reference table (Markdown), for `nova config keys`.
+std::string train_config_reference();
 
 }  // namespace nova::train
