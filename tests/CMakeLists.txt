@@ -7,6 +7,8 @@ nova_module_tests(eval DEPS nova_assoc)
 nova_module_tests(viz)
 nova_module_tests(experiment)
 nova_module_tests(api)
+# C++ tests of the command line's helpers (tests/cli/*.cpp; the *.sh there are the end-to-end tests below).
+nova_module_tests(cli)
 if(NOVA_WITH_TORCH)
   nova_module_tests(model LABELS torch)
   nova_module_tests(assoc_lm DIR assoc/lm LABELS torch)

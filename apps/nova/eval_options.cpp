@@ -2,8 +2,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "nova/core/error.hpp"
+#include "nova/data/config_keys.hpp"
 
 namespace nova::cli {
 
@@ -23,14 +25,38 @@ ScoreSummation summation_of(const std::string& v) {
   throw Error("--score-sum must be sequential or compensated, not '" + v + "'");
 }
 
+namespace {
+using E = KittiEvalOptions;
+
+// `eval:` (docs/design.md §3). Table order is the order the keys are read in.
+const ConfigKeys<E>& eval_keys() {
+  constexpr int kAnyInt = std::numeric_limits<int>::max();
+  static const ConfigKeys<E> keys = {
+      number_key<E>("iou_threshold", [](E& e) -> double& { return e.iou_threshold; }, -kNoMax, kNoMax,
+                    "3D IoU a match needs, all classes, in (0, 1]; `--iou` overrides"),
+      number_key<E>("min_height_px", [](E& e) -> double& { return e.min_height; }, -kNoMax, kNoMax,
+                    "unmatched predictions with a 2D box this short or shorter are ignored [px]"),
+      int_key<E>("max_truncation", [](E& e) -> int& { return e.max_truncation; }, -kAnyInt - 1, kAnyInt,
+                 "ground truth with larger truncation is ignored"),
+      int_key<E>("max_occlusion", [](E& e) -> int& { return e.max_occlusion; }, -kAnyInt - 1, kAnyInt,
+                 "ground truth with larger occlusion is ignored"),
+  };
+  return keys;
+}
+}  // namespace
+
 void read_kitti_eval_section(const DatasetPreset& preset, KittiEvalOptions& opt) {
   const YAML::Node sec = preset.section("eval");
   if (!sec || sec.IsNull()) return;
-  check_known_keys(sec, preset.path, "eval", {"iou_threshold", "min_height_px", "max_truncation", "max_occlusion"});
-  read_optional(sec, "iou_threshold", opt.iou_threshold, preset.path, "eval");
-  read_optional(sec, "min_height_px", opt.min_height, preset.path, "eval");
-  read_optional(sec, "max_truncation", opt.max_truncation, preset.path, "eval");
-  read_optional(sec, "max_occlusion", opt.max_occlusion, preset.path, "eval");
+  eval_keys().apply_block(sec, preset.path, "eval", opt);
+}
+
+std::string format_kitti_eval_section(const KittiEvalOptions& options) {
+  return "eval:\n" + eval_keys().write(options, "  ");
+}
+
+std::string kitti_eval_section_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + eval_keys().reference_rows();
 }
 
 const ClassSplit& builtin_kitti_split() {

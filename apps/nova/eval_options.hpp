@@ -19,6 +19,10 @@ ScoreSummation summation_of(const std::string& value);
 
 // The preset's optional `eval:` section (docs/design.md §3: unknown keys are errors).
 void read_kitti_eval_section(const DatasetPreset& preset, KittiEvalOptions& options);
+// The options' `eval:` keys as a preset section (it reads back to the same options).
+std::string format_kitti_eval_section(const KittiEvalOptions& options);
+// The keys' reference table (Markdown), for `nova config keys`.
+std::string kitti_eval_section_reference();
 
 // The KITTI / V2X-Seq-SPD classes and Base/Novel splits when no preset is found.
 const ClassSplit& builtin_kitti_split();
