@@ -4,13 +4,17 @@
 // merged (data/preset.hpp), and the effective tracker settings per scorer section.
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "cli.hpp"
+#include "eval_options.hpp"
 #include "lm_module.hpp"
 #include "nova/data/config_keys.hpp"
+#include "nova/assoc/kinematic_config.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
+#include "nova/sim/sim_config.hpp"
 #include "nova/track/tracker_config.hpp"
 
 namespace {
@@ -26,6 +30,23 @@ int run_keys(int argc, char** argv) {
       "## `tracker:` (and `kinematic.tracker:`, `lm.tracker:` on top of it)\n\n"
       "The same keys, per class, go under `classes: {label: {...}}`. Source: src/nova/track/tracker_config.cpp.\n\n%s",
       nova::tracker_config_reference().c_str());
+  struct Section {
+    const char* title;
+    const char* intro;  // "" or a paragraph before the table
+    std::string table;
+  };
+  const Section sections[] = {
+      {"`kinematic:` — the kinematic (AB3DMOT-style) scorer (src/nova/assoc/kinematic_config.cpp)", "",
+       nova::kinematic_config_reference()},
+      {"`eval:` — `nova eval --protocol kitti` and `nova viz` (apps/nova/eval_options.cpp)", "",
+       nova::cli::kitti_eval_section_reference()},
+      {"`sim:` — `nova simulate`'s scenes (src/nova/sim/sim_config.cpp)", "", nova::sim::sim_scene_reference()},
+      {"`detector:` — `nova simulate`'s open-vocabulary detector (src/nova/sim/sim_config.cpp)",
+       "A `{base, novel, unlisted}` key holds a value per class group of the preset's split (unlisted: in neither "
+       "list); unlisted takes novel's value when only novel is given. A curve has one value per range knot.\n\n",
+       nova::sim::sim_detector_reference()},
+  };
+  for (const auto& s : sections) std::printf("\n## %s\n\n%s%s", s.title, s.intro, s.table.c_str());
   // Sections parsed in the language-model module, when it is built.
   if (nova::cli::load_lm_module().empty())
     for (const auto& [name, ref] : nova::config_reference_registry())

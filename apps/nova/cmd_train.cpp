@@ -144,3 +144,16 @@ int run_train(int argc, char** argv) {
 }  // namespace
 
 NOVA_COMMAND("train", "train the association model from labelled data", run_train);
+
+// `nova config keys` lists the `train:` keys from the tables that parse them.
+#include "nova/data/config_keys.hpp"
+
+namespace {
+const bool train_reference_registered = [] {
+  nova::config_reference_registry()["train"] = {
+      "`train:` — `nova train` (src/nova/train/train_config.cpp; `--epochs`, `--detector`, `--sequences` and "
+      "`--val-sequences` override)",
+      nova::train::train_config_reference};
+  return true;
+}();
+}  // namespace
