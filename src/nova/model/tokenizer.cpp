@@ -103,13 +103,8 @@ Tokenizer Tokenizer::from_json_text(std::string_view text, const std::string& wh
   return from_json(parse_json_text(text, where), where);
 }
 
-Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
-  if (!root.is_object()) throw Error(where + ": expected a JSON object, got " + json_type_name(root));
-  Tokenizer t;
-
-  // --- model: BPE vocab and merges
-  const Json& model = require_member(root, "model", where);
-  require_object(model, where, "model");
+// model.type / dropout / prefixes / byte_fallback / ignore_merges / unk_token: what byte-level BPE allows.
+void Tokenizer::read_model_options(const Json& model, const std::string& where) {
   if (auto it = model.find("type"); it != model.end()) {
     const std::string type = json_string(*it, where, "model.type");
     if (type != "BPE") throw Error(where + ": field 'model.type': '" + type + "' is not supported (only BPE)");
@@ -123,51 +118,57 @@ Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
   }
   if (optional_bool(model, "byte_fallback", false, where, "model"))
     throw Error(where + ": field 'model.byte_fallback': not supported (byte-level BPE needs none)");
-  t.ignore_merges_ = optional_bool(model, "ignore_merges", false, where, "model");
+  ignore_merges_ = optional_bool(model, "ignore_merges", false, where, "model");
   if (auto it = model.find("unk_token"); it != model.end()) {
     if (!it->is_null()) json_string(*it, where, "model.unk_token");
-    t.unk_token_ = *it;
+    unk_token_ = *it;
   }
+}
 
+// model.vocab: token → id, ids unique; every byte has its byte-level token.
+void Tokenizer::read_vocab(const Json& model, const std::string& where) {
   const Json& vocab = require_member(model, "vocab", where, "model");
   require_object(vocab, where, "model.vocab");
   int max_id = -1;
-  t.vocab_.reserve(vocab.size());
+  vocab_.reserve(vocab.size());
   for (auto it = vocab.begin(); it != vocab.end(); ++it) {
     // Fast path for the common case; the field name is only built for an error message.
     const int id = it->is_number_unsigned() && it->get<uint64_t>() <= static_cast<uint64_t>(kMaxTokenId)
                        ? static_cast<int>(it->get<uint64_t>())
                        : parse_token_id(*it, where, "model.vocab." + it.key());
-    t.vocab_.emplace(it.key(), id);
+    vocab_.emplace(it.key(), id);
     max_id = std::max(max_id, id);
   }
-  t.id_to_token_.assign(static_cast<size_t>(max_id + 1), std::string());
-  t.has_vocab_id_.assign(static_cast<size_t>(max_id + 1), 0);
-  for (const auto& [tok, id] : t.vocab_) {
-    if (t.has_vocab_id_[id])
-      throw Error(where + ": field 'model.vocab': id " + std::to_string(id) + " is used by both " + show(t.id_to_token_[id]) +
+  id_to_token_.assign(static_cast<size_t>(max_id + 1), std::string());
+  has_vocab_id_.assign(static_cast<size_t>(max_id + 1), 0);
+  for (const auto& [tok, id] : vocab_) {
+    if (has_vocab_id_[id])
+      throw Error(where + ": field 'model.vocab': id " + std::to_string(id) + " is used by both " + show(id_to_token_[id]) +
                   " and " + show(tok));
-    t.id_to_token_[id] = tok;
-    t.has_vocab_id_[id] = 1;
+    id_to_token_[id] = tok;
+    has_vocab_id_[id] = 1;
   }
   const auto& alphabet = byte_level_alphabet();
   for (int b = 0; b < 256; ++b) {
     std::string ch;
     append_utf8(ch, alphabet[b]);
-    auto it = t.vocab_.find(ch);
-    if (it == t.vocab_.end()) {
+    auto it = vocab_.find(ch);
+    if (it == vocab_.end()) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "0x%02x", b);
       throw Error(where + ": field 'model.vocab': no byte-level token " + show(ch) + " for byte " + buf +
                   " (only byte-level BPE vocabularies are supported)");
     }
-    t.byte_ids_[b] = it->second;
+    byte_ids_[b] = it->second;
   }
+}
 
+// model.merges: "left right" strings or [left, right] pairs, ranked by position.
+void Tokenizer::read_merges(const Json& model, const std::string& where) {
   const Json& merges = require_member(model, "merges", where, "model");
   if (!merges.is_array()) throw Error(where + ": field 'model.merges': expected an array, got " + json_type_name(merges));
-  t.merges_.reserve(merges.size());
-  t.merge_rank_.reserve(merges.size());
+  merges_.reserve(merges.size());
+  merge_rank_.reserve(merges.size());
   for (size_t r = 0; r < merges.size(); ++r) {
     const auto field = [r] { return "model.merges[" + std::to_string(r) + "]"; };  // built only for errors
     const Json& m = merges[r];
@@ -187,53 +188,55 @@ Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
     } else {
       throw Error(where + ": field '" + field() + "': expected a string or a pair of strings, got " + json_type_name(m));
     }
-    auto li = t.vocab_.find(left), ri = t.vocab_.find(right), mi = t.vocab_.find(left + right);
-    if (li == t.vocab_.end()) throw Error(where + ": field '" + field() + "': " + show(left) + " is not in the vocabulary");
-    if (ri == t.vocab_.end()) throw Error(where + ": field '" + field() + "': " + show(right) + " is not in the vocabulary");
-    if (mi == t.vocab_.end()) throw Error(where + ": field '" + field() + "': merged token " + show(left + right) + " is not in the vocabulary");
+    auto li = vocab_.find(left), ri = vocab_.find(right), mi = vocab_.find(left + right);
+    if (li == vocab_.end()) throw Error(where + ": field '" + field() + "': " + show(left) + " is not in the vocabulary");
+    if (ri == vocab_.end()) throw Error(where + ": field '" + field() + "': " + show(right) + " is not in the vocabulary");
+    if (mi == vocab_.end()) throw Error(where + ": field '" + field() + "': merged token " + show(left + right) + " is not in the vocabulary");
     const uint64_t key = (static_cast<uint64_t>(li->second) << 32) | static_cast<uint32_t>(ri->second);
     // A repeated pair keeps its first (best) rank, as the reference does.
-    t.merge_rank_.emplace(key, std::make_pair(static_cast<int>(r), mi->second));
-    t.merges_.emplace_back(li->second, ri->second);
+    merge_rank_.emplace(key, std::make_pair(static_cast<int>(r), mi->second));
+    merges_.emplace_back(li->second, ri->second);
   }
+}
 
-  // --- added tokens
-  if (auto it = root.find("added_tokens"); it != root.end() && !it->is_null()) {
-    if (!it->is_array()) throw Error(where + ": field 'added_tokens': expected an array, got " + json_type_name(*it));
-    for (size_t i = 0; i < it->size(); ++i) {
-      const std::string field = "added_tokens[" + std::to_string(i) + "]";
-      const Json& a = (*it)[i];
-      require_object(a, where, field);
-      AddedToken tok;
-      tok.id = parse_token_id(require_member(a, "id", where, field), where, field + ".id");
-      tok.content = json_string(require_member(a, "content", where, field), where, field + ".content");
-      if (tok.content.empty()) throw Error(where + ": field '" + field + ".content': empty");
-      if (!is_valid_utf8(tok.content)) throw Error(where + ": field '" + field + ".content': not valid UTF-8");
-      tok.special = optional_bool(a, "special", false, where, field);
-      tok.lstrip = optional_bool(a, "lstrip", false, where, field);
-      tok.rstrip = optional_bool(a, "rstrip", false, where, field);
-      tok.single_word = optional_bool(a, "single_word", false, where, field);
-      tok.normalized = optional_bool(a, "normalized", !tok.special, where, field);
-      if (t.added_by_content_.count(tok.content))
-        throw Error(where + ": field '" + field + "': duplicate added token " + show(tok.content));
-      if (t.added_by_id_.count(tok.id))
-        throw Error(where + ": field '" + field + "': id " + std::to_string(tok.id) + " already used by another added token");
-      t.added_by_content_.emplace(tok.content, t.added_.size());
-      t.added_by_id_.emplace(tok.id, t.added_.size());
-      t.added_.push_back(std::move(tok));
-    }
+// added_tokens: content, id and matching flags of each; contents and ids unique.
+void Tokenizer::read_added_tokens(const Json& list, const std::string& where) {
+  if (!list.is_array()) throw Error(where + ": field 'added_tokens': expected an array, got " + json_type_name(list));
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "added_tokens[" + std::to_string(i) + "]";
+    const Json& a = list[i];
+    require_object(a, where, field);
+    AddedToken tok;
+    tok.id = parse_token_id(require_member(a, "id", where, field), where, field + ".id");
+    tok.content = json_string(require_member(a, "content", where, field), where, field + ".content");
+    if (tok.content.empty()) throw Error(where + ": field '" + field + ".content': empty");
+    if (!is_valid_utf8(tok.content)) throw Error(where + ": field '" + field + ".content': not valid UTF-8");
+    tok.special = optional_bool(a, "special", false, where, field);
+    tok.lstrip = optional_bool(a, "lstrip", false, where, field);
+    tok.rstrip = optional_bool(a, "rstrip", false, where, field);
+    tok.single_word = optional_bool(a, "single_word", false, where, field);
+    tok.normalized = optional_bool(a, "normalized", !tok.special, where, field);
+    if (added_by_content_.count(tok.content))
+      throw Error(where + ": field '" + field + "': duplicate added token " + show(tok.content));
+    if (added_by_id_.count(tok.id))
+      throw Error(where + ": field '" + field + "': id " + std::to_string(tok.id) + " already used by another added token");
+    added_by_content_.emplace(tok.content, added_.size());
+    added_by_id_.emplace(tok.id, added_.size());
+    added_.push_back(std::move(tok));
   }
+}
 
-  // --- normaliser: none or NFC (alone or in a Sequence)
-  t.normalizer_json_ = root.contains("normalizer") ? root["normalizer"] : Json();
+// normalizer: none or NFC (alone or in a Sequence).
+void Tokenizer::read_normalizer(const Json& root, const std::string& where) {
+  normalizer_json_ = root.contains("normalizer") ? root["normalizer"] : Json();
   std::vector<std::pair<const Json*, std::string>> norms;
-  if (!t.normalizer_json_.is_null()) norms.emplace_back(&t.normalizer_json_, "normalizer");
+  if (!normalizer_json_.is_null()) norms.emplace_back(&normalizer_json_, "normalizer");
   while (!norms.empty()) {
     auto [n, field] = norms.back();
     norms.pop_back();
     const std::string type = json_string(require_member(*n, "type", where, field), where, field + ".type");
     if (type == "NFC") {
-      t.nfc_ = true;
+      nfc_ = true;
     } else if (type == "Sequence") {
       const Json& list = require_member(*n, "normalizers", where, field);
       if (!list.is_array()) throw Error(where + ": field '" + field + ".normalizers': expected an array, got " + json_type_name(list));
@@ -242,11 +245,13 @@ Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
       throw Error(where + ": field '" + field + ".type': normalizer '" + type + "' is not supported (only NFC)");
     }
   }
+}
 
-  // --- pre-tokenizer: Split (Isolated regex) and ByteLevel steps, possibly in a Sequence
-  t.pre_tokenizer_json_ = root.contains("pre_tokenizer") ? root["pre_tokenizer"] : Json();
+// pre_tokenizer: Split (Isolated regex) and ByteLevel steps, possibly in a Sequence.
+void Tokenizer::read_pre_tokenizer(const Json& root, const std::string& where) {
+  pre_tokenizer_json_ = root.contains("pre_tokenizer") ? root["pre_tokenizer"] : Json();
   std::vector<std::pair<const Json*, std::string>> stack;
-  if (!t.pre_tokenizer_json_.is_null()) stack.emplace_back(&t.pre_tokenizer_json_, "pre_tokenizer");
+  if (!pre_tokenizer_json_.is_null()) stack.emplace_back(&pre_tokenizer_json_, "pre_tokenizer");
   bool has_byte_level = false;
   while (!stack.empty()) {
     auto [p, field] = stack.back();
@@ -268,25 +273,44 @@ Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
         throw Error(where + ": field '" + field + ".behavior': '" + behavior + "' is not supported (only Isolated)");
       if (optional_bool(*p, "invert", false, where, field)) throw Error(where + ": field '" + field + ".invert': true is not supported");
       PreStep s{PreStep::Kind::Split, std::make_shared<const PretokenizerRegex>(regex, where + ": field '" + field + ".pattern'"), false};
-      t.pre_steps_.push_back(std::move(s));
+      pre_steps_.push_back(std::move(s));
     } else if (type == "ByteLevel") {
       has_byte_level = true;
       PreStep s{PreStep::Kind::ByteLevel, nullptr, optional_bool(*p, "add_prefix_space", true, where, field)};
       if (optional_bool(*p, "use_regex", true, where, field)) s.regex = std::make_shared<const PretokenizerRegex>(kGpt2Pattern, where);
-      t.pre_steps_.push_back(std::move(s));
+      pre_steps_.push_back(std::move(s));
     } else {
       throw Error(where + ": field '" + field + ".type': pre-tokenizer '" + type + "' is not supported (Split, ByteLevel, Sequence)");
     }
   }
   if (!has_byte_level)
     throw Error(where + ": field 'pre_tokenizer': no ByteLevel step (only byte-level BPE tokenizers are supported)");
+}
 
-  t.post_processor_json_ = root.contains("post_processor") ? root["post_processor"] : Json();
-  t.decoder_json_ = root.contains("decoder") ? root["decoder"] : Json();
-  if (!t.decoder_json_.is_null()) {
-    const std::string type = json_string(require_member(t.decoder_json_, "type", where, "decoder"), where, "decoder.type");
+// post_processor is kept as written; decoder: none or ByteLevel.
+void Tokenizer::read_decoder(const Json& root, const std::string& where) {
+  post_processor_json_ = root.contains("post_processor") ? root["post_processor"] : Json();
+  decoder_json_ = root.contains("decoder") ? root["decoder"] : Json();
+  if (!decoder_json_.is_null()) {
+    const std::string type = json_string(require_member(decoder_json_, "type", where, "decoder"), where, "decoder.type");
     if (type != "ByteLevel") throw Error(where + ": field 'decoder.type': decoder '" + type + "' is not supported (only ByteLevel)");
   }
+}
+
+// A tokenizer.json as Hugging Face `tokenizers` writes it; only what byte-level BPE needs is
+// accepted, anything else is an error naming the field.
+Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
+  if (!root.is_object()) throw Error(where + ": expected a JSON object, got " + json_type_name(root));
+  Tokenizer t;
+  const Json& model = require_member(root, "model", where);
+  require_object(model, where, "model");
+  t.read_model_options(model, where);
+  t.read_vocab(model, where);
+  t.read_merges(model, where);
+  if (auto it = root.find("added_tokens"); it != root.end() && !it->is_null()) t.read_added_tokens(*it, where);
+  t.read_normalizer(root, where);
+  t.read_pre_tokenizer(root, where);
+  t.read_decoder(root, where);
   t.index_added_tokens();
   return t;
 }

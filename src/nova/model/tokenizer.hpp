@@ -88,6 +88,14 @@ class Tokenizer {
   };
   struct WordCache;
 
+  // Parts of from_json, in file order (each validates its own fields).
+  void read_model_options(const nlohmann::json& model, const std::string& where);
+  void read_vocab(const nlohmann::json& model, const std::string& where);
+  void read_merges(const nlohmann::json& model, const std::string& where);
+  void read_added_tokens(const nlohmann::json& list, const std::string& where);
+  void read_normalizer(const nlohmann::json& root, const std::string& where);
+  void read_pre_tokenizer(const nlohmann::json& root, const std::string& where);
+  void read_decoder(const nlohmann::json& root, const std::string& where);
   void index_added_tokens();
   std::vector<Segment> split_added(std::string_view text, bool normalized_pass) const;
   void pretokenize(std::string_view text, std::vector<std::string>& pieces) const;
