@@ -23,7 +23,7 @@
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "nova/model/torch_util.hpp"
 
@@ -103,7 +103,7 @@ void bench_model(const std::string& title, std::shared_ptr<model::NovaLm> m, con
     opt.threads = threads;
     opt.bf16 = bf16;
     if (max_candidates_per_row > 0) opt.max_candidates_per_row = max_candidates_per_row;
-    model::NovaPairScorer s(m, split, opt);
+    model::LmPairEngine s(m, split, opt);
     std::vector<float> fast, ref(f.pairs.size());
     s.score_batch(hs, f.detections, f.pairs, fast);  // warm-up (header KV, bf16 weight cache)
     s.score_one(f.tracks[0], f.detections[0]);

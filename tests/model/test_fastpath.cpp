@@ -12,7 +12,7 @@
 #include "nova/model/lora_adapter.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
 
@@ -56,7 +56,7 @@ RandomFrame random_frame(uint32_t seed, int n_tracks, int n_dets, double keep) {
   return f;
 }
 
-double compare(NovaPairScorer& s, const RandomFrame& f, std::vector<float>* fast_out = nullptr) {
+double compare(LmPairEngine& s, const RandomFrame& f, std::vector<float>* fast_out = nullptr) {
   std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
   std::vector<float> fast;
   s.score_batch(hs, f.detections, f.pairs, fast);
@@ -91,7 +91,7 @@ TEST(FastPath, TinyShapeEqualsPerPair) {
   auto m = tiny_model(1);
   ScorerOptions opt;
   opt.threads = 2;
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   auto f = random_frame(11, 7, 9, 0.7);
   std::vector<float> p;
   EXPECT_LE(compare(s, f, &p), 1e-4);
@@ -104,7 +104,7 @@ TEST(FastPath, SplitRowsAndSeveralForwardsStillEqual) {
   opt.threads = 2;
   opt.max_candidates_per_row = 2;    // a track's candidates spread over several rows
   opt.max_tokens_per_forward = 200;  // several forwards per call
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   auto f = random_frame(12, 5, 6, 0.9);
   s.reset_counters();
   std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
@@ -119,7 +119,7 @@ TEST(FastPath, TextGeometryModeEqualsPerPair) {
   ScorerOptions opt;
   opt.threads = 2;
   opt.prompt.geometry = GeometryMode::Text;
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   EXPECT_LE(compare(s, random_frame(13, 4, 5, 0.8)), 1e-4);
 }
 
@@ -154,7 +154,7 @@ TEST(FastPath, Bf16IsCloseToFp32AndFastEqualsPerPairInBf16) {
   auto m = tiny_model(4);
   ScorerOptions opt;
   opt.threads = 2;
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   auto f = random_frame(14, 4, 6, 1.0);
   std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
   std::vector<float> p32, p16;
@@ -193,7 +193,7 @@ TEST(FastPath, QwenWidthShapeEqualsPerPair) {
   if (!real.empty()) EXPECT_EQ(m->box_id, 151665);
   ScorerOptions opt;
   opt.threads = 2;
-  NovaPairScorer s(m, split, opt);
+  LmPairEngine s(m, split, opt);
   std::vector<float> p;
   EXPECT_LE(compare(s, random_frame(15, 3, 4, 0.8), &p), 1e-4);
   EXPECT_GT(spread(p), 1e-4);
@@ -206,11 +206,11 @@ TEST(FastPath, TrackRelativeGeometryEqualsPerPairAndChangesTheScores) {
   const auto f = random_frame(15, 6, 7, 0.8);
   std::vector<float> absolute, relative;
   {
-    NovaPairScorer s(m, kitti_split(), opt);
+    LmPairEngine s(m, kitti_split(), opt);
     EXPECT_LE(compare(s, f, &absolute), 1e-4);
   }
   m->geo->geometry_frame = GeometryFrame::TrackRelative;  // the scorer takes the frame from the model
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   EXPECT_EQ(s.options().prompt.frame, GeometryFrame::TrackRelative);
   EXPECT_LE(compare(s, f, &relative), 1e-4);
   double diff = 0;
@@ -229,7 +229,7 @@ TEST(FastPath, ANanModelIsAFatalErrorNamingTheModel) {
   }
   ScorerOptions opt;
   opt.threads = 1;
-  NovaPairScorer s(m, kitti_split(), opt);
+  LmPairEngine s(m, kitti_split(), opt);
   auto f = random_frame(15, 2, 3, 1.0);
   std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
   std::vector<float> p;
@@ -248,7 +248,7 @@ TEST(PairScoringSession, ScorersSharingOneModelDoNotDisturbEachOther) {
   auto m = tiny_model(7);
   ScorerOptions opt;
   opt.threads = 2;
-  NovaPairScorer first(m, kitti_split(), opt);
+  LmPairEngine first(m, kitti_split(), opt);
   auto f = random_frame(17, 6, 7, 0.8);
   std::vector<std::span<const Detection>> hs(f.tracks.begin(), f.tracks.end());
   std::vector<float> before, after, other;
@@ -257,7 +257,7 @@ TEST(PairScoringSession, ScorersSharingOneModelDoNotDisturbEachOther) {
   ScorerOptions opt16 = opt;
   opt16.bf16 = true;
   opt16.max_candidates_per_row = 1;
-  NovaPairScorer second(m, kitti_split(), opt16);
+  LmPairEngine second(m, kitti_split(), opt16);
   auto g = random_frame(18, 4, 5, 0.9);  // another frame: other histories, other candidate cache
   std::vector<std::span<const Detection>> hg(g.tracks.begin(), g.tracks.end());
   second.score_batch(hg, g.detections, g.pairs, other);
@@ -272,5 +272,5 @@ TEST(PairScoringSession, ScorersSharingOneModelDoNotDisturbEachOther) {
 TEST(PairScoringSession, AModelInTrainingModeIsRefused) {
   auto m = tiny_model(8);
   m->lm->train();
-  EXPECT_THROW(NovaPairScorer(m, kitti_split(), ScorerOptions{}), Error);
+  EXPECT_THROW(LmPairEngine(m, kitti_split(), ScorerOptions{}), Error);
 }

@@ -13,7 +13,7 @@
 #include "nova/model/model_init.hpp"
 #include "nova/model/geo_components.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
@@ -134,7 +134,7 @@ TEST(GeoComponents, ModelDirectoryRoundTrip) {
   c = h;
   c.frame = 2;
   c.box.x = 1.5;
-  NovaPairScorer s1(m, split), s2(back, split);
+  LmPairEngine s1(m, split), s2(back, split);
   std::vector<Detection> hist = {h};
   const float p1 = s1.score_one(hist, c), p2 = s2.score_one(hist, c);
   EXPECT_GT(p1, 0.0f);

@@ -13,7 +13,7 @@
 #include "nova/core/parse.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/torch_util.hpp"
 #include "nova/train/distributed.hpp"
@@ -114,7 +114,7 @@ TEST(PairLoss, TrainingForwardEqualsTheInferenceScorer) {
   const auto batch = first_samples(miner, 6);
   torch::NoGradGuard ng;
   const PairLoss out = pair_loss(*m, make_prompt_batch(*m, batch, kitti_split(), model::PromptOptions{}), 1.0, false);
-  model::NovaPairScorer scorer(m, kitti_split(), model::ScorerOptions{});
+  model::LmPairEngine scorer(m, kitti_split(), model::ScorerOptions{});
   for (size_t i = 0; i < batch.size(); ++i)
     EXPECT_NEAR(out.p_yes[static_cast<int64_t>(i)].item<float>(), scorer.score_one(batch[i].history, batch[i].candidate),
                 1e-5)
@@ -219,8 +219,8 @@ TEST(Trainer, LoraOnAPretrainedModelFreezesTheBaseAndExportsAPeftAdapter) {
   // The exported base + adapter scores differently from the base alone: the adapter is used.
   SampleMiner miner({scene(3, 8)}, kitti_split(), MiningConfig{});
   const auto pairs = first_samples(miner, 4);
-  model::NovaPairScorer with(model::NovaLm::load(out.str(), out.str()), kitti_split(), model::ScorerOptions{});
-  model::NovaPairScorer without(model::NovaLm::load(out.str()), kitti_split(), model::ScorerOptions{});
+  model::LmPairEngine with(model::NovaLm::load(out.str(), out.str()), kitti_split(), model::ScorerOptions{});
+  model::LmPairEngine without(model::NovaLm::load(out.str()), kitti_split(), model::ScorerOptions{});
   double diff = 0;
   for (const auto& s : pairs)
     diff = std::max(diff, double(std::abs(with.score_one(s.history, s.candidate) - without.score_one(s.history, s.candidate))));

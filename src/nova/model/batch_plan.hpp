@@ -1,6 +1,6 @@
 #pragma once
 // The LM fast path's batch layout as plain data, planned before any tensor is built (the forward
-// in nova_pair_scorer.cpp only fills and runs what this says):
+// in lm_pair_engine.cpp only fills and runs what this says):
 //   1. pairs grouped by track history (stable: a track's candidates keep their order);
 //   2. rows: one history followed by up to max_candidates_per_row of its candidates, each
 //      candidate block attending to the header, the history and itself (length in tokens);

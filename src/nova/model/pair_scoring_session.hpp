@@ -1,5 +1,5 @@
 #pragma once
-// PairScoringSession — the mutable half of a NovaPairScorer (nova_pair_scorer.hpp): everything its
+// PairScoringSession — the mutable half of an LmPairEngine (lm_pair_engine.hpp): everything its
 // calls change, kept apart from the shared, read-only NovaLm (as llama.cpp keeps a context apart
 // from its model). It holds
 //   * the fixed prompt header's KV cache, encoded once per dtype and reused by every forward;
@@ -7,8 +7,8 @@
 //   * the fast path's buffers (ids, positions, masks, `<box>` slots), sized to the largest call;
 //   * the work counters.
 // Nothing in it depends on which sequence is scored, so p_yes does not depend on the order
-// sequences come in. One session per scorer; a session is not shared between threads.
-// Internal to model/ (it includes torch); users see NovaPairScorer.
+// sequences come in. One session per engine; a session is not shared between threads.
+// Internal to model/ (it includes torch); users see LmPairEngine.
 #include <torch/torch.h>
 
 #include <array>
@@ -21,20 +21,20 @@
 #include "nova/data/detection.hpp"
 #include "nova/model/batch_plan.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 
 namespace nova::model {
 
 class PairScoringSession {
  public:
-  // `model`, `split` and `options` are the owning scorer's and outlive the session; `options`
+  // `model`, `split` and `options` are the owning engine's and outlive the session; `options`
   // may change between calls (set_bf16), the session follows.
   PairScoringSession(const NovaLm& model, const ClassSplit& split, const ScorerOptions& options);
 
   // The decoder of the current mode: fp32 (the reference) or the model's bf16 copy.
   Qwen2ForCausalLM decoder() const;
 
-  // ---- The fast path's steps, in call order (NovaPairScorer::score_batch). ----
+  // ---- The fast path's steps, in call order (LmPairEngine::score_batch). ----
   BatchPlan plan;  // the current call's grouping, rows and forwards (batch_plan.hpp)
   // Tokenizes each history that has pairs once and each pair's candidate section; fills the
   // section lengths plan_rows needs (history_tokens / pair_tokens).
@@ -50,7 +50,7 @@ class PairScoringSession {
   // Runs it on the cached header KV; writes p_yes of its pairs into p (indexed by pair).
   void run_forward(const PlannedForward& f, std::vector<float>& p);
 
-  // ---- The reference path (NovaPairScorer::score_one). ----
+  // ---- The reference path (LmPairEngine::score_one). ----
   // p_yes of one whole prompt (header included), read from the full vocabulary's logits.
   float run_single_prompt(const std::vector<int>& tokens, std::span<const std::array<float, kBoxFeatures>> boxes);
 

@@ -30,7 +30,7 @@
 
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/data/preset.hpp"
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 
 namespace nova {
 

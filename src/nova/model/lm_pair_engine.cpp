@@ -1,4 +1,4 @@
-#include "nova/model/nova_pair_scorer.hpp"
+#include "nova/model/lm_pair_engine.hpp"
 
 #include <torch/torch.h>
 
@@ -9,7 +9,7 @@
 
 namespace nova::model {
 
-struct NovaPairScorer::Impl {
+struct LmPairEngine::Impl {
   // Read-only after construction (options: set_bf16 only).
   std::shared_ptr<const NovaLm> model;
   ClassSplit split;
@@ -32,7 +32,7 @@ ScorerOptions checked_options(ScorerOptions o, const NovaLm& model) {
 
 }  // namespace
 
-NovaPairScorer::NovaPairScorer(std::shared_ptr<const NovaLm> model, ClassSplit split, ScorerOptions options) {
+LmPairEngine::LmPairEngine(std::shared_ptr<const NovaLm> model, ClassSplit split, ScorerOptions options) {
   NOVA_ASSERT(model);
   // NovaLm::load and from_parts leave it in eval mode; training mode would apply LoRA dropout.
   if (model->lm->is_training() || model->geo->is_training())
@@ -42,15 +42,15 @@ NovaPairScorer::NovaPairScorer(std::shared_ptr<const NovaLm> model, ClassSplit s
   impl_ = std::make_unique<Impl>(std::move(model), std::move(split), checked);
 }
 
-NovaPairScorer::~NovaPairScorer() = default;
+LmPairEngine::~LmPairEngine() = default;
 
-const ScorerOptions& NovaPairScorer::options() const { return impl_->options; }
-void NovaPairScorer::set_bf16(bool on) { impl_->options.bf16 = on; }
-const ScorerCounters& NovaPairScorer::counters() const { return impl_->session.counters; }
-void NovaPairScorer::reset_counters() { impl_->session.counters = {}; }
-const NovaLm& NovaPairScorer::model() const { return *impl_->model; }
+const ScorerOptions& LmPairEngine::options() const { return impl_->options; }
+void LmPairEngine::set_bf16(bool on) { impl_->options.bf16 = on; }
+const ScorerCounters& LmPairEngine::counters() const { return impl_->session.counters; }
+void LmPairEngine::reset_counters() { impl_->session.counters = {}; }
+const NovaLm& LmPairEngine::model() const { return *impl_->model; }
 
-float NovaPairScorer::score_one(std::span<const Detection> history, const Detection& candidate) {
+float LmPairEngine::score_one(std::span<const Detection> history, const Detection& candidate) {
   auto& I = *impl_;
   torch::NoGradGuard no_grad;
   const std::string text = serialize_prompt(history, candidate, I.split, I.options.prompt);
@@ -61,7 +61,7 @@ float NovaPairScorer::score_one(std::span<const Detection> history, const Detect
 }
 
 // Every pair of the call: plan the batch layout (batch_plan.hpp), then fill and run each forward.
-void NovaPairScorer::score_batch(std::span<const std::span<const Detection>> histories,
+void LmPairEngine::score_batch(std::span<const std::span<const Detection>> histories,
                                  std::span<const Detection> candidates, std::span<const PairRef> pairs,
                                  std::vector<float>& p) {
   auto& I = *impl_;

@@ -1,11 +1,11 @@
 #pragma once
-// NovaPairScorer — p_yes for (track history, candidate) pairs with a loaded NovaLm (docs/design.md
+// LmPairEngine — p_yes for (track history, candidate) pairs with a loaded NovaLm (docs/design.md
 // §1.2, §2.1). It shares the model read-only and keeps what its calls change in a
 // PairScoringSession (pair_scoring_session.hpp): the cached header KV and the reused buffers.
 // Two paths that must agree to float tolerance (a test):
 //  * score_one — the reference: one prompt per pair, a plain causal forward, full LM head.
 //  * score_batch — the fast path: every pair of a call in as few forwards as the token budget
-//    allows. The fixed header is encoded once (its KV cache is kept for the scorer's life); each
+//    allows. The fixed header is encoded once (its KV cache is kept for the engine's life); each
 //    track's history is encoded once per call and shared by all of its candidates: one row holds
 //    [history | candidate 1 | candidate 2 | …] with a block attention mask (a candidate sees the
 //    header, its track's history and itself, causally) and candidate positions continuing right
@@ -41,12 +41,12 @@ struct ScorerCounters {
   double flops = 0;                               // matmul FLOPs (linear layers, attention, LM head)
 };
 
-class NovaPairScorer {
+class LmPairEngine {
  public:
-  NovaPairScorer(std::shared_ptr<const NovaLm> model, ClassSplit split, ScorerOptions options = {});
-  ~NovaPairScorer();
-  NovaPairScorer(const NovaPairScorer&) = delete;
-  NovaPairScorer& operator=(const NovaPairScorer&) = delete;
+  LmPairEngine(std::shared_ptr<const NovaLm> model, ClassSplit split, ScorerOptions options = {});
+  ~LmPairEngine();
+  LmPairEngine(const LmPairEngine&) = delete;
+  LmPairEngine& operator=(const LmPairEngine&) = delete;
 
   float score_one(std::span<const Detection> history, const Detection& candidate);
   // p_yes for every pair, in pair order, into `p` (resized).
