@@ -11,6 +11,7 @@
 #include "lm_module.hpp"
 #include "nova/data/config_keys.hpp"
 #include "nova/assoc/kinematic_config.hpp"
+#include "nova/assoc/oracle_config.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
@@ -38,6 +39,8 @@ int run_keys(int argc, char** argv) {
   const Section sections[] = {
       {"`kinematic:` — the kinematic (AB3DMOT-style) scorer (src/nova/assoc/kinematic_config.cpp)", "",
        nova::kinematic_config_reference()},
+      {"`oracle:` — `--scorer oracle`'s ties of detections to ground truth (src/nova/assoc/oracle_config.cpp)", "",
+       nova::oracle_config_reference()},
       {"`eval:` — `nova eval --protocol kitti` and `nova viz` (apps/nova/eval_options.cpp)", "",
        nova::cli::kitti_eval_section_reference()},
       {"`sim:` — `nova simulate`'s scenes (src/nova/sim/sim_config.cpp)", "", nova::sim::sim_scene_reference()},

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "nova/assoc/kinematic_scorer.hpp"
+#include "nova/assoc/oracle_config.hpp"
 #include "nova/assoc/oracle_scorer.hpp"
 #include "nova/core/error.hpp"
 
@@ -140,29 +141,8 @@ ScorerSetup make_kinematic_scorer(const ScorerContext& ctx) {
 
 ScorerSetup make_oracle_scorer(const ScorerContext& ctx) {
   ScorerSetup s = make_kinematic_scorer(ctx);
-  GtTie tie;
-  tie.same_class = false;  // label flips stay the object
-  if (ctx.preset.dataset == "nuscenes") tie.metric = MatchMetric::CentreDistance;
-  const YAML::Node sec = ctx.preset.section("oracle");
-  if (sec && !sec.IsNull()) {
-    check_known_keys(sec, ctx.preset.path, "oracle", {"match", "iou", "distance", "same_class"});
-    std::string match;
-    read_optional(sec, "match", match, ctx.preset.path, "oracle");
-    if (match == "iou_3d") tie.metric = MatchMetric::Iou3d;
-    else if (match == "centre_distance") tie.metric = MatchMetric::CentreDistance;
-    else if (!match.empty())
-      throw Error(ctx.preset.path + ": oracle.match: expected iou_3d or centre_distance, got '" + match + "'");
-    read_optional(sec, "iou", tie.min_iou, ctx.preset.path, "oracle");
-    read_optional(sec, "distance", tie.max_distance, ctx.preset.path, "oracle");
-    read_optional(sec, "same_class", tie.same_class, ctx.preset.path, "oracle");
-    if (!(tie.min_iou > 0 && tie.min_iou <= 1)) throw Error(ctx.preset.path + ": oracle.iou: must lie in (0, 1]");
-    if (!(tie.max_distance > 0 && tie.max_distance < 1e6)) throw Error(ctx.preset.path + ": oracle.distance: must be > 0");
-  }
-  std::ostringstream d;
-  d << "oracle:\n  match: " << (tie.metric == MatchMetric::Iou3d ? "iou_3d" : "centre_distance")
-    << "\n  iou: " << tie.min_iou << "\n  distance: " << tie.max_distance
-    << "\n  same_class: " << (tie.same_class ? "true" : "false") << "\n";
-  s.description += d.str();
+  const GtTie tie = parse_oracle_config(ctx.preset);
+  s.description += format_oracle_config(tie);
   s.scorer = std::make_unique<OracleScorer>();
   s.gt_tie = tie;
   return s;
