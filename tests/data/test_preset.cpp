@@ -98,3 +98,25 @@ TEST(Preset, TheKittiVariantsExtendTheDefaultPreset) {
   EXPECT_EQ(gated.section("lm")["tracker"]["motion"].as<std::string>(), "constant_velocity");
   EXPECT_EQ(release.section("lm")["model"].as<std::string>(), kitti.section("lm")["model"].as<std::string>());
 }
+
+// The preset's own keys come from one table (preset.cpp): read, then the split built from them;
+// a wrong type is a one-line error naming the key.
+TEST(Preset, TheHeaderKeysAreReadAndBadOnesNamed) {
+  nova::testing::ScratchDir d("preset_header");
+  const DatasetPreset p = load_preset(d.write(
+      "split.yaml", "dataset: kitti\nclasses: [car, pedestrian]\naliases: {van: car}\nbase: [car]\nnovel: [pedestrian]\n"));
+  EXPECT_EQ(p.split.canonical("van"), "car");
+  EXPECT_EQ(p.split.group("car"), ClassGroup::Base);
+  EXPECT_EQ(p.split.group("pedestrian"), ClassGroup::Novel);
+  const auto err = [&](const std::string& name, const std::string& body) {
+    const std::string path = d.write(name, body);
+    const std::string e = nova::testing::error_of([&] { load_preset(path); });
+    return e.rfind(path, 0) == 0 ? name + e.substr(path.size()) : e;
+  };
+  EXPECT_EQ(err("a.yaml", "dataset: kitti\nclasses: car\n"), "a.yaml: classes: expected a list of strings");
+  EXPECT_EQ(err("b.yaml", "dataset: kitti\nclasses: [car]\naliases: [van]\n"),
+            "b.yaml: aliases: expected a mapping of label: class");
+  EXPECT_EQ(err("c.yaml", "dataset: [kitti]\nclasses: [car]\n").rfind("c.yaml: dataset: ", 0), 0u);
+  EXPECT_EQ(err("d.yaml", "classes: [car]\n"), "d.yaml: dataset: missing");
+  EXPECT_EQ(err("e.yaml", "dataset: kitti\n"), "e.yaml: classes: missing or empty");
+}

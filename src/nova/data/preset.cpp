@@ -6,6 +6,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/config_keys.hpp"
 
 namespace nova {
 
@@ -25,28 +26,6 @@ void check_known_keys(const YAML::Node& node, const std::string& path, const std
     if (!ok) throw Error(path + ": " + (section.empty() ? "" : section + ".") + key + ": unknown key");
   }
 }
-
-template <typename T>
-void read_optional(const YAML::Node& node, const std::string& key, T& value, const std::string& path,
-                   const std::string& section) {
-  if (!node || !node[key]) return;
-  try {
-    value = node[key].as<T>();
-  } catch (const YAML::Exception&) {
-    throw Error(path + ": " + section + "." + key + ": wrong type");
-  }
-}
-
-template void read_optional<int>(const YAML::Node&, const std::string&, int&, const std::string&, const std::string&);
-template void read_optional<double>(const YAML::Node&, const std::string&, double&, const std::string&,
-                                    const std::string&);
-template void read_optional<bool>(const YAML::Node&, const std::string&, bool&, const std::string&,
-                                  const std::string&);
-template void read_optional<std::string>(const YAML::Node&, const std::string&, std::string&, const std::string&,
-                                         const std::string&);
-template void read_optional<std::vector<std::string>>(const YAML::Node&, const std::string&,
-                                                      std::vector<std::string>&, const std::string&,
-                                                      const std::string&);
 
 namespace {
 // yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a preset that
@@ -133,33 +112,73 @@ YAML::Node resolve_preset_document(const std::string& path, std::vector<std::str
   return merged;
 }
 
+// The preset's own keys (the class split); every other top-level key is a module's section.
+struct PresetHeader {
+  std::string dataset;
+  std::vector<std::string> classes, base, novel;
+  std::map<std::string, std::string> aliases;
+};
+
+const std::vector<std::string> kSectionNames = {"tracker", "kinematic", "lm",     "eval",    "sim",
+                                                "train",   "detector",  "oracle"};
+
+// `label: class` pairs, written as a flow mapping.
+ConfigKey<PresetHeader> aliases_key() {
+  return {"aliases", "{label: class}", "detector labels read as one of the classes (e.g. `van: car`)",
+          [](const YAML::Node& n, const KeyContext& at, PresetHeader& h) {
+            if (!n.IsMap()) throw at.error("expected a mapping of label: class");
+            h.aliases.clear();
+            for (const auto& kv : n) {
+              const std::string label = read_config_string(kv.first, at);
+              h.aliases[label] = read_config_string(kv.second, KeyContext{at.path, at.where, at.key + "." + label});
+            }
+          },
+          [](const PresetHeader& h) -> std::optional<std::string> {
+            std::string out;
+            for (const auto& [label, cls] : h.aliases) out += (out.empty() ? "" : ", ") + label + ": " + cls;
+            return "{" + out + "}";
+          }};
+}
+
+const ConfigKeys<PresetHeader>& header_keys() {
+  static const ConfigKeys<PresetHeader> keys = {
+      string_key<PresetHeader>("dataset", [](PresetHeader& h) -> std::string& { return h.dataset; },
+                               "kitti \\| nuscenes \\| v2x", "", "the dataset layout and protocol (required)"),
+      string_list_key<PresetHeader>("classes", [](PresetHeader& h) -> std::vector<std::string>& { return h.classes; },
+                                    "the classes tracked and evaluated (required)"),
+      aliases_key(),
+      string_list_key<PresetHeader>("base", [](PresetHeader& h) -> std::vector<std::string>& { return h.base; },
+                                    "classes named in training (the paper's Base)"),
+      string_list_key<PresetHeader>("novel", [](PresetHeader& h) -> std::vector<std::string>& { return h.novel; },
+                                    "classes never named in training (Novel: shown to the LM as `Unknown`)"),
+  };
+  return keys;
+}
+
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 }  // namespace
+
+std::string preset_header_reference() {
+  return "| key | values | default | what it does |\n|---|---|---|---|\n" + header_keys().reference_rows();
+}
 
 DatasetPreset load_preset(const std::string& path) {
   DatasetPreset p;
   p.path = path;
   std::vector<std::string> chain = {file_identity(path)};
   p.root = resolve_preset_document(path, chain);
-  check_known_keys(p.root, path, "",
-                   {"dataset", "classes", "aliases", "base", "novel", "tracker", "kinematic", "lm", "eval", "sim",
-                    "train", "detector", "oracle"});
-  read_optional(p.root, "dataset", p.dataset, path, "");
+  check_known_keys(p.root, path, "", joined(header_keys().names(), kSectionNames));
+  PresetHeader h;
+  header_keys().apply(p.root, path, "", h);
+  p.dataset = h.dataset;
   if (p.dataset.empty()) throw Error(path + ": dataset: missing");
-  std::vector<std::string> classes, base, novel;
-  read_optional(p.root, "classes", classes, path, "");
-  read_optional(p.root, "base", base, path, "");
-  read_optional(p.root, "novel", novel, path, "");
-  if (classes.empty()) throw Error(path + ": classes: missing or empty");
-  std::map<std::string, std::string> aliases;
-  if (p.root["aliases"]) {
-    try {
-      aliases = p.root["aliases"].as<std::map<std::string, std::string>>();
-    } catch (const YAML::Exception&) {
-      throw Error(path + ": aliases: expected a mapping of label: class");
-    }
-  }
+  if (h.classes.empty()) throw Error(path + ": classes: missing or empty");
   try {
-    p.split = ClassSplit(classes, aliases, base, novel);
+    p.split = ClassSplit(h.classes, h.aliases, h.base, h.novel);
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());
   }

@@ -26,14 +26,12 @@ struct DatasetPreset {
 };
 
 DatasetPreset load_preset(const std::string& path);
+// Markdown table of the preset's own keys (dataset, classes, aliases, base, novel).
+std::string preset_header_reference();
 
 // Helpers for module section parsers: throw "path: section.key: message" errors.
 void check_known_keys(const YAML::Node& node, const std::string& path, const std::string& section,
                       const std::vector<std::string>& allowed);
 
-// Reads node[key] as T when present (else keeps `value`); errors name "path: section.key".
-template <typename T>
-void read_optional(const YAML::Node& node, const std::string& key, T& value, const std::string& path,
-                   const std::string& section);
 
 }  // namespace nova
