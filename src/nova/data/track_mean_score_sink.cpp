@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nova/core/error.hpp"
+#include "nova/data/track_mean_rounding.hpp"
 
 namespace nova {
 namespace {
@@ -81,7 +82,7 @@ void TrackMeanScoreSink::end_tracks_except(const std::vector<int>& alive_ids) {
     for (const Key& key : it->second) {
       TrackScores& t = tracks_.at(key);
       t.ended = true;
-      t.mean = std::round(t.total / static_cast<double>(t.count) / step_) * step_;
+      t.mean = rounded_track_mean(t.total, t.count, step_);
     }
     it = live_.erase(it);
   }

@@ -24,7 +24,7 @@ void write_track_mean_scores(SequenceResult& result, double step) {
       t.total += obj.det.score;
       ++t.count;
     }
-  for (auto& [_, t] : tracks) t.mean = std::round(t.total / static_cast<double>(t.count) / step) * step;
+  for (auto& [_, t] : tracks) t.mean = rounded_track_mean(t.total, t.count, step);
   for (auto& frame : result.frames)
     for (auto& obj : frame) obj.det.score = tracks[{obj.det.label, obj.track_id}].mean;
 }

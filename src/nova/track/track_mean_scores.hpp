@@ -11,14 +11,10 @@
 // the track makes the re-averaging exact, so the protocol sees what the tracker ranked, on any
 // Python. This is an offline rewrite of a finished sequence: an online consumer wants
 // `output_score: frame`, the score each frame reported.
+#include "nova/data/track_mean_rounding.hpp"  // kTrackMeanScoreStep, rounded_track_mean
 #include "nova/data/tracking_result.hpp"
 
 namespace nova {
-
-// The step the means are rounded to: 1/64 prints exactly in the KITTI writer's 6 decimals, and
-// n · (a multiple of 1/64 below 2^40) is exact in double for any track length n, so every
-// re-averaging gives the same value back.
-inline constexpr double kTrackMeanScoreStep = 1.0 / 64.0;
 
 // Every box of a track (same track id and label) gets the mean of that track's reported scores
 // over the sequence, rounded to the nearest multiple of `step` (> 0).
