@@ -105,9 +105,7 @@ double KinematicConfig::threshold_p(const std::string& label) const {
 KinematicConfig parse_kinematic_config(const YAML::Node& node, const std::string& path, const std::string& where) {
   KinematicConfig c;
   if (!node || node.IsNull()) return c;
-  std::vector<std::string> allowed = section_keys().names();
-  allowed.insert(allowed.end(), {"classes", "tracker"});
-  check_known_keys(node, path, where, allowed);
+  check_known_keys(node, path, where, joined_names({section_keys().names(), {"classes", "tracker"}}));
   section_keys().apply(node, path, where, c);
   check_threshold(c.defaults, path, where + ".default");
   if (const YAML::Node cls = node["classes"]) {

@@ -14,6 +14,12 @@ std::map<std::string, ConfigReference>& config_reference_registry() {
   return r;
 }
 
+std::vector<std::string> joined_names(std::initializer_list<std::vector<std::string>> lists) {
+  std::vector<std::string> out;
+  for (const auto& l : lists) out.insert(out.end(), l.begin(), l.end());
+  return out;
+}
+
 std::string NumberRange::text() const {
   const bool lo = min > -kNoMax, hi = max < kNoMax;
   if (lo && hi)

@@ -82,6 +82,9 @@ std::string read_config_string(const YAML::Node& n, const KeyContext& at);
 // "none" / "None" / ~ as a value.
 bool is_none_word(const YAML::Node& n);
 std::string format_config_number(double v);  // as the dump prints it (ostream default, 6 digits)
+// The keys a section allows, for check_known_keys: its tables' names and the sub-sections its
+// parser reads itself, in order.
+std::vector<std::string> joined_names(std::initializer_list<std::vector<std::string>> lists);
 // A row of a reference table: "| `key` | values | default | doc |\n".
 std::string reference_row(const std::string& key, const std::string& values, const std::string& default_text,
                           const std::string& doc);

@@ -155,11 +155,6 @@ const ConfigKeys<PresetHeader>& header_keys() {
   return keys;
 }
 
-std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 }  // namespace
 
 std::string preset_header_reference() {
@@ -171,7 +166,7 @@ DatasetPreset load_preset(const std::string& path) {
   p.path = path;
   std::vector<std::string> chain = {file_identity(path)};
   p.root = resolve_preset_document(path, chain);
-  check_known_keys(p.root, path, "", joined(header_keys().names(), kSectionNames));
+  check_known_keys(p.root, path, "", joined_names({header_keys().names(), kSectionNames}));
   PresetHeader h;
   header_keys().apply(p.root, path, "", h);
   p.dataset = h.dataset;

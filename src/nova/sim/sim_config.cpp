@@ -269,9 +269,7 @@ SimConfig load_sim_config(const DatasetPreset& preset) {
   const std::string& path = preset.path;
   const YAML::Node s = preset.section("sim");
   if (!s) throw Error(path + ": sim: missing section");
-  std::vector<std::string> allowed = scene_keys().names();
-  allowed.push_back("classes");
-  check_known_keys(s, path, "sim", allowed);
+  check_known_keys(s, path, "sim", joined_names({scene_keys().names(), {"classes"}}));
   SceneConfig& sc = cfg.scene;
   scene_keys().apply(s, path, "sim", sc);
   if (!s["classes"] || !s["classes"].IsSequence() || s["classes"].size() == 0)

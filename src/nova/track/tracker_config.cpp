@@ -150,11 +150,8 @@ std::string TrackerConfig::group_of(const std::string& label) const {
 void apply_tracker_config(const YAML::Node& node, const std::string& path, const std::string& where,
                           TrackerConfig& config) {
   if (!node || node.IsNull()) return;
-  std::vector<std::string> allowed = loop_keys().names();
   const std::vector<std::string> per_class = class_keys().names();
-  allowed.insert(allowed.end(), per_class.begin(), per_class.end());
-  allowed.push_back("classes");
-  check_known_keys(node, path, where, allowed);
+  check_known_keys(node, path, where, joined_names({loop_keys().names(), per_class, {"classes"}}));
 
   loop_keys().apply(node, path, where, config);
   if (config.motion.report == ReportedBox::State && config.motion.model != MotionModel::ConstantVelocity)

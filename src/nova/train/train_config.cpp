@@ -140,11 +140,6 @@ const ConfigKeys<A>& arch_keys() {
   return keys;
 }
 
-std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 nlohmann::json to_json(const ConfigValue& value) {
   return std::visit(
       [](const auto& v) -> nlohmann::json {
@@ -168,15 +163,15 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
   const YAML::Node n = preset.section("train");
   if (!n) return c;
   const std::string& path = preset.path;
-  check_known_keys(n, path, "train", joined(train_keys().names(), {"lora", "scratch"}));
+  check_known_keys(n, path, "train", joined_names({train_keys().names(), {"lora", "scratch"}}));
   train_keys().apply(n, path, "train", c);
   if (const YAML::Node l = n["lora"]) {
-    check_known_keys(l, path, "train.lora", joined(optim_keys().names(), lora_keys().names()));
+    check_known_keys(l, path, "train.lora", joined_names({optim_keys().names(), lora_keys().names()}));
     optim_keys().apply(l, path, "train.lora", c.lora_optim);
     lora_keys().apply(l, path, "train.lora", c);
   }
   if (const YAML::Node sc = n["scratch"]) {
-    check_known_keys(sc, path, "train.scratch", joined(optim_keys().names(), arch_keys().names()));
+    check_known_keys(sc, path, "train.scratch", joined_names({optim_keys().names(), arch_keys().names()}));
     optim_keys().apply(sc, path, "train.scratch", c.scratch_optim);
     arch_keys().apply(sc, path, "train.scratch", c.scratch_arch);
     const ScratchArch& a = c.scratch_arch;

@@ -65,9 +65,7 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   LmConfig c;
   const YAML::Node n = preset.section("lm");
   const std::string& path = preset.path;
-  std::vector<std::string> allowed = lm_keys().names();
-  allowed.insert(allowed.end(), {"kinematic_prior", "tracker"});
-  check_known_keys(n, path, "lm", allowed);
+  check_known_keys(n, path, "lm", joined_names({lm_keys().names(), {"kinematic_prior", "tracker"}}));
   if (n) lm_keys().apply(n, path, "lm", c);
   if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
     const std::string where = "lm.kinematic_prior";
