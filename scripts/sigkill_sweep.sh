@@ -22,15 +22,7 @@ moments() { /usr/bin/python3 -c "
 import random, sys
 r = random.Random(int(sys.argv[3])); d = float(sys.argv[1])
 print('\n'.join('%.3f' % (d * r.uniform(0.05, 1.1)) for _ in range(int(sys.argv[2]))))" "$1" "$N" "$SEED"; }
-duration() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N); /usr/bin/python3 -c "print($t1-$t0)"; }
-kill_after() {
-  local s=$1; shift
-  "$@" > /dev/null 2>&1 &
-  local pid=$!
-  sleep "$s"
-  kill -9 "$pid" 2> /dev/null
-  wait "$pid" 2> /dev/null
-}
+source "$(dirname "$0")/../tests/cli/lib/kill_after.sh"  # kill_after, duration
 
 # ---- track: OUT starts as the kinematic output; oracle runs into it are killed.
 "$NOVA" track --config configs/kitti.yaml --data "$DATA" --scorer kinematic --out "$T/ref_kin" --quiet || exit 1

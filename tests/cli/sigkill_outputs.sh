@@ -18,19 +18,10 @@ cd "$SRC"
 "$NOVA" track --config configs/kitti.yaml --data "$DATA" --scorer oracle --out "$T/ref_orc" --quiet || exit 1
 if diff -rq "$T/ref_kin" "$T/ref_orc" > /dev/null; then echo "FAIL: the two references are identical"; exit 1; fi
 
-# kill_after SECONDS CMD...: starts CMD, SIGKILLs it after SECONDS (if still running).
-kill_after() {
-  local s=$1; shift
-  "$@" > /dev/null 2>&1 &
-  local pid=$!
-  sleep "$s"
-  kill -9 "$pid" 2> /dev/null
-  wait "$pid" 2> /dev/null
-}
+source "$SRC/tests/cli/lib/kill_after.sh"  # kill_after, duration
 
 # spread SECONDS: kill moments spread over a run of that length, most near its end (the writing).
 spread() { /usr/bin/python3 -c "import sys; d=float(sys.argv[1]); print(' '.join('%.3f' % (d*f) for f in (0.2,0.5,0.7,0.8,0.85,0.9,0.93,0.95,0.97,0.99,1.01,1.05)))" "$1"; }
-duration() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N); /usr/bin/python3 -c "print($t1-$t0)"; }
 
 # track: OUT starts as the kinematic output; runs of the oracle are killed at spread-out moments.
 cp -r "$T/ref_kin" "$T/out"
