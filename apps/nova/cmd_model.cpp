@@ -39,7 +39,7 @@ std::string find_real_qwen_tokenizer() {
 
 int run_init(int argc, char** argv) {
   cli::Args args("model init", "Write a randomly initialised NOVA model directory (HF layout).");
-  args.option("arch", "NAME", "qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b (real shapes), tiny or llama-tiny", std::nullopt, true)
+  args.option("arch", "NAME", "qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b, phi3.5-mini (real shapes), tiny, llama-tiny or phi3-tiny", std::nullopt, true)
       .option("out", "DIR", "output directory (created; must not hold a model already)", std::nullopt, true)
       .option("seed", "N", "random seed", "0")
       .option("layers", "N", "override num_hidden_layers")
@@ -73,7 +73,7 @@ int run_init(int argc, char** argv) {
   init.seed = static_cast<uint64_t>(args.get_int("seed"));
   init.init_std = args.get_double("init-std");
   if (!(init.init_std > 0)) throw Error("--init-std: must be > 0, got " + args.get("init-std"));
-  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" || arch == "llama-tiny" ? "f32" : "bf16");
+  const std::string dt = args.has("dtype") ? args.get("dtype") : (arch == "tiny" || arch == "llama-tiny" || arch == "phi3-tiny" ? "f32" : "bf16");
   if (dt != "f32" && dt != "bf16") throw Error("--dtype: expected f32 or bf16, got '" + dt + "'");
 
   std::shared_ptr<Tokenizer> tok;
@@ -112,10 +112,10 @@ int run_info(int argc, char** argv) {
   const auto& c = m->lm->config;
   long long params = 0;
   for (const auto& p : m->lm->parameters()) params += p.numel();
-  std::printf("%s: %d layers, hidden %d, heads %d/%d (head dim %d), MLP %d, vocab %d, rope theta %g, %s, %.1f M params\n",
-              args.get("model").c_str(), c.num_hidden_layers, c.hidden_size, c.num_attention_heads,
+  std::printf("%s: %s, %d layers, hidden %d, heads %d/%d (head dim %d), MLP %d, vocab %d, rope theta %g%s, %s, %.1f M params\n",
+              args.get("model").c_str(), c.model_type.c_str(), c.num_hidden_layers, c.hidden_size, c.num_attention_heads,
               c.num_key_value_heads, c.head_dim, c.intermediate_size, c.vocab_size, c.rope_theta,
-              c.tie_word_embeddings ? "tied" : "untied", params / 1e6);
+              c.rope_scaling ? (" (" + c.rope_scaling->type + " scaling)").c_str() : "", c.tie_word_embeddings ? "tied" : "untied", params / 1e6);
   std::printf("<box> = %d, ' Yes' = %d, ' No' = %d\n", m->box_id, m->yes_id, m->no_id);
   return 0;
 }

@@ -46,9 +46,35 @@ grep -q '"rope_type": "llama3"' "$tmp/llama/config.json" || fail "llama config.j
 "$nova" track --config "$src/configs/kitti.yaml" --data "$tmp/data" --out "$tmp/out_llama" --scorer lm \
   --model "$tmp/llama" > "$tmp/track.txt" 2>&1 || fail "llama track: $(tail -3 "$tmp/track.txt")"
 ls "$tmp/out_llama" | grep -q . || fail "no llama tracking output"
-# An unsupported family is a one-line error naming the key.
-cp -r "$tmp/llama" "$tmp/phi"
-sed -i 's/"model_type": "llama"/"model_type": "phi3"/' "$tmp/phi/config.json"
-"$nova" model info --model "$tmp/phi" 2> "$tmp/err.txt"; rc=$?
-[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "model_type" "$tmp/err.txt" || fail "phi3: exit $rc, $(cat "$tmp/err.txt")"
+# The Phi-3 family at the tiny shape: fused qkv_proj / gate_up_proj in the checkpoint, LongRoPE in
+# config.json, described and tracking the same frames; a shape override resamples the factor lists.
+"$nova" model init --arch phi3-tiny --out "$tmp/phi" --seed 3 --config "$src/configs/kitti.yaml" > /dev/null || fail "phi3 init"
+grep -q '"model_type": "phi3"' "$tmp/phi/config.json" || fail "phi3 config.json model_type"
+grep -q '"type": "longrope"' "$tmp/phi/config.json" || fail "phi3 config.json rope_scaling"
+grep -q 'self_attn.qkv_proj.weight' "$tmp/phi/model.safetensors" || fail "phi3 checkpoint without fused qkv_proj"
+grep -q 'self_attn.q_proj.weight' "$tmp/phi/model.safetensors" && fail "phi3 checkpoint holds an unfused q_proj"
+"$nova" model info --model "$tmp/phi" > "$tmp/info.txt" || fail "phi3 model info"
+grep -q "phi3, 4 layers, hidden 128, heads 4/4" "$tmp/info.txt" || fail "phi3 info: $(cat "$tmp/info.txt")"
+"$nova" track --config "$src/configs/kitti.yaml" --data "$tmp/data" --out "$tmp/out_phi" --scorer lm \
+  --model "$tmp/phi" > "$tmp/track.txt" 2>&1 || fail "phi3 track: $(tail -3 "$tmp/track.txt")"
+ls "$tmp/out_phi" | grep -q . || fail "no phi3 tracking output"
+"$nova" model init --arch phi3-tiny --layers 2 --hidden 96 --heads 4 --kv-heads 2 --out "$tmp/phi_small" \
+  --config "$src/configs/kitti.yaml" > /dev/null || fail "phi3 init with overrides"
+"$nova" model info --model "$tmp/phi_small" > "$tmp/info.txt" || fail "phi3 small info"
+grep -q "2 layers, hidden 96, heads 4/2 (head dim 24)" "$tmp/info.txt" || fail "phi3 small info: $(cat "$tmp/info.txt")"
+# What nova does not implement is a one-line error naming the key: an unknown family, a partial
+# rotary factor, a fused weight of the wrong shape.
+cp -r "$tmp/phi" "$tmp/bad_family"
+sed -i 's/"model_type": "phi3"/"model_type": "phimoe"/' "$tmp/bad_family/config.json"
+"$nova" model info --model "$tmp/bad_family" 2> "$tmp/err.txt"; rc=$?
+[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "model_type" "$tmp/err.txt" || fail "phimoe: exit $rc, $(cat "$tmp/err.txt")"
+cp -r "$tmp/phi" "$tmp/bad_rotary"
+sed -i 's/"attention_bias": false,/"attention_bias": false, "partial_rotary_factor": 0.75,/' "$tmp/bad_rotary/config.json"
+"$nova" model info --model "$tmp/bad_rotary" 2> "$tmp/err.txt"; rc=$?
+[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "partial_rotary_factor" "$tmp/err.txt" || fail "partial rotary: exit $rc, $(cat "$tmp/err.txt")"
+"$nova" model init --arch phi3-tiny --kv-heads 2 --out "$tmp/phi_gqa" --seed 3 --config "$src/configs/kitti.yaml" > /dev/null || fail "phi3 gqa init"
+cp -r "$tmp/phi" "$tmp/bad_fused"
+cp "$tmp/phi_gqa/model.safetensors" "$tmp/bad_fused/model.safetensors"  # qkv_proj [256, 128] under 4 KV heads
+"$nova" model info --model "$tmp/bad_fused" 2> "$tmp/err.txt"; rc=$?
+[ $rc -eq 2 ] && [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "qkv_proj.weight: shape \[256, 128\]" "$tmp/err.txt" || fail "wrong fused shape: exit $rc, $(cat "$tmp/err.txt")"
 echo "ok"

@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Independent Qwen2 forward in NumPy (float64), for checking nova's libtorch decoder.
+"""Independent decoder forward in NumPy (float64), for checking nova's libtorch decoder: the Qwen2,
+Llama (llama3 RoPE scaling) and Phi-3 (fused qkv_proj / gate_up_proj, LongRoPE) families.
 
-usage: numpy_reference.py MODEL_DIR CASE_JSON
+usage: numpy_reference.py MODEL_DIR CASE_JSON [TOLERANCE]
 CASE_JSON: {"ids": [[int]], "logits": [[[float]]]} — token ids [B, T] and the logits [B, T, V] the
 C++ decoder produced. Reads MODEL_DIR/config.json and MODEL_DIR/model.safetensors (F32, BF16 or F16)
 with a header parser written here (no safetensors package), runs the forward, prints the largest
-absolute logit difference and exits 0 when it is <= 1e-4, 1 otherwise, 77 when numpy is missing.
+absolute logit difference and exits 0 when it is <= TOLERANCE (default 1e-4), 1 otherwise, 77 when
+numpy is missing.
 """
 import json
 import struct
@@ -50,6 +52,26 @@ def silu(x):
     return x / (1.0 + np.exp(-x))
 
 
+def split_fused(cfg, W):
+    """Phi-3 stores qkv_proj [(H + 2 kvH) hd, d] (rows q, k, v) and gate_up_proj [2 I, d] (rows
+    gate, up); split them into the per-projection weights the forward below reads."""
+    H = cfg["num_attention_heads"]
+    kvH = cfg.get("num_key_value_heads", H)
+    hd = cfg.get("head_dim", cfg["hidden_size"] // H)
+    inter = cfg["intermediate_size"]
+    for l in range(cfg["num_hidden_layers"]):
+        p = f"model.layers.{l}."
+        qkv = W.pop(p + "self_attn.qkv_proj.weight")
+        assert qkv.shape[0] == (H + 2 * kvH) * hd
+        W[p + "self_attn.q_proj.weight"] = qkv[: H * hd]
+        W[p + "self_attn.k_proj.weight"] = qkv[H * hd: (H + kvH) * hd]
+        W[p + "self_attn.v_proj.weight"] = qkv[(H + kvH) * hd:]
+        gate_up = W.pop(p + "mlp.gate_up_proj.weight")
+        assert gate_up.shape[0] == 2 * inter
+        W[p + "mlp.gate_proj.weight"] = gate_up[:inter]
+        W[p + "mlp.up_proj.weight"] = gate_up[inter:]
+
+
 def forward(cfg, W, ids):
     d = cfg["hidden_size"]
     H = cfg["num_attention_heads"]
@@ -62,7 +84,17 @@ def forward(cfg, W, ids):
     # RoPE (rotate-half): angle[t, i] = t * theta^(-2i/hd)
     inv = theta ** (-np.arange(0, hd, 2) / hd)
     rs = cfg.get("rope_scaling")
-    if rs:  # Llama-3 "llama3" frequency scaling, from its definition
+    attention_factor = 1.0
+    if rs and rs.get("rope_type", rs.get("type")) in ("longrope", "su"):
+        # Phi-3 LongRoPE, from its definition: per-pair divisors, the short list while the
+        # sequence fits the original context, cos/sin scaled by sqrt(1 + ln(s) / ln(L)).
+        L = cfg.get("original_max_position_embeddings", 4096)
+        ext = rs["long_factor"] if T > L else rs["short_factor"]
+        assert len(ext) == hd // 2
+        inv = inv / np.array(ext, dtype=np.float64)
+        s = cfg.get("max_position_embeddings", 4096) / L
+        attention_factor = rs.get("attention_factor") or (1.0 if s <= 1 else np.sqrt(1 + np.log(s) / np.log(L)))
+    elif rs:  # Llama-3 "llama3" frequency scaling, from its definition
         assert rs.get("rope_type", rs.get("type")) == "llama3"
         L, lo, hi, fac = rs["original_max_position_embeddings"], rs["low_freq_factor"], rs["high_freq_factor"], rs["factor"]
         lam = 2 * np.pi / inv
@@ -78,7 +110,7 @@ def forward(cfg, W, ids):
         inv = out
     ang = np.arange(T)[:, None] * inv[None, :]
     ang = np.concatenate([ang, ang], axis=-1)  # [T, hd]
-    cos, sin = np.cos(ang), np.sin(ang)
+    cos, sin = np.cos(ang) * attention_factor, np.sin(ang) * attention_factor
 
     def rope(v):  # v [heads, T, hd]
         h = hd // 2
@@ -122,6 +154,9 @@ def main():
     with open(model_dir + "/config.json") as f:
         cfg = json.load(f)
     W = read_safetensors(model_dir + "/model.safetensors")
+    if cfg.get("model_type") == "phi3":
+        split_fused(cfg, W)
+    tolerance = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-4
     with open(case_path) as f:
         case = json.load(f)
     worst = 0.0
@@ -129,7 +164,7 @@ def main():
         got = forward(cfg, W, np.array(ids))
         worst = max(worst, float(np.max(np.abs(got - np.array(want)))))
     print(f"max |logit difference| = {worst:.3g}")
-    sys.exit(0 if worst <= 1e-4 else 1)
+    sys.exit(0 if worst <= tolerance else 1)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-// config.json of Qwen2-family models: the real Qwen2.5-0.5B-Instruct file, round trips, and
-// missing or wrong-typed fields -> one-line errors naming the field.
+// config.json of the decoder families: the real Qwen2.5-0.5B-Instruct and Phi-3.5-mini-instruct
+// files, round trips, and missing or wrong-typed fields -> one-line errors naming the field.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +10,8 @@
 #include "nova/core/error.hpp"
 #include "nova/model/hf_config.hpp"
 #include "nova/model/json_util.hpp"
+#include "nova/model/model_init.hpp"
+#include "nova/model/phi3_longrope_factors.hpp"
 #include "error_of.hpp"
 
 namespace fs = std::filesystem;
@@ -141,9 +143,9 @@ TEST(HfConfig, MissingOrWrongTypedFieldsAreOneLineErrors) {
       {[](nova::Json& j) { j["attention_bias"] = 1; }, "c.json: field 'attention_bias': expected a boolean, got integer"},
       {[](nova::Json& j) { j["torch_dtype"] = "int8"; }, "c.json: field 'torch_dtype': 'int8' is not one of float32, bfloat16, float16"},
       {[](nova::Json& j) { j["torch_dtype"] = 16; }, "c.json: field 'torch_dtype': expected a string, got integer"},
-      {[](nova::Json& j) { j["model_type"] = "mistral"; }, "c.json: field 'model_type': 'mistral' is not a supported decoder family (expected 'qwen2' or 'llama')"},
+      {[](nova::Json& j) { j["model_type"] = "mistral"; }, "c.json: field 'model_type': 'mistral' is not a supported decoder family (expected 'qwen2', 'llama' or 'phi3')"},
       {[](nova::Json& j) { j["hidden_act"] = "gelu"; }, "c.json: field 'hidden_act': 'gelu' is not supported (expected 'silu')"},
-      {[](nova::Json& j) { j["rope_scaling"] = {{"type", "yarn"}}; }, "c.json: field 'rope_scaling': type 'yarn' is not implemented (nova implements 'llama3')"},
+      {[](nova::Json& j) { j["rope_scaling"] = {{"type", "yarn"}}; }, "c.json: field 'rope_scaling': type 'yarn' is not implemented for model_type qwen2 (nova implements 'llama3')"},
       {[](nova::Json& j) { j["max_position_embeddings"] = nova::Json::array(); },
        "c.json: field 'max_position_embeddings': expected an integer, got array"},
   };
@@ -178,11 +180,111 @@ TEST(HfConfig, LlamaFamilyDefaultsRopeScalingAndItsErrors) {
   ASSERT_TRUE(back.rope_scaling.has_value());
   EXPECT_DOUBLE_EQ(back.rope_scaling->high_freq_factor, 4.0);
   EXPECT_EQ(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "rope_scaling": {"rope_type": "longrope"}})", "cfg"); }),
-            "cfg: field 'rope_scaling': type 'longrope' is not implemented (nova implements 'llama3')");
+            "cfg: field 'rope_scaling': type 'longrope' is not implemented for model_type llama (nova implements 'llama3')");
   EXPECT_EQ(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "mlp_bias": true})", "cfg"); }),
             "cfg: field 'mlp_bias': true is not supported (the MLP has no bias)");
   EXPECT_NE(nova::testing::error_of([&] { nova::parse_qwen2_config(base + R"(, "rope_scaling": {"rope_type": "llama3", "factor": 8}})", "cfg"); })
                 .find("rope_scaling.low_freq_factor"), std::string::npos);
-  EXPECT_EQ(nova::testing::error_of([] { nova::parse_qwen2_config(R"({"model_type": "phi3"})", "cfg"); }),
-            "cfg: field 'model_type': 'phi3' is not a supported decoder family (expected 'qwen2' or 'llama')");
+}
+
+namespace {
+
+// Phi-3.5-mini-instruct's config.json as published (its LongRoPE lists from
+// model/phi3_longrope_factors.hpp, the rest verbatim).
+nova::Json phi35_mini_config() {
+  nova::Json j = nova::Json::parse(R"({
+    "_name_or_path": "Phi-3.5-mini-instruct", "architectures": ["Phi3ForCausalLM"], "attention_dropout": 0.0,
+    "auto_map": {"AutoConfig": "configuration_phi3.Phi3Config", "AutoModelForCausalLM": "modeling_phi3.Phi3ForCausalLM"},
+    "bos_token_id": 1, "embd_pdrop": 0.0, "eos_token_id": 32000, "hidden_act": "silu", "hidden_size": 3072,
+    "initializer_range": 0.02, "intermediate_size": 8192, "max_position_embeddings": 131072, "model_type": "phi3",
+    "num_attention_heads": 32, "num_hidden_layers": 32, "num_key_value_heads": 32,
+    "original_max_position_embeddings": 4096, "pad_token_id": 32000, "resid_pdrop": 0.0, "rms_norm_eps": 1e-05,
+    "rope_scaling": {"type": "longrope"}, "rope_theta": 10000.0, "sliding_window": 262144,
+    "tie_word_embeddings": false, "torch_dtype": "bfloat16", "transformers_version": "4.43.3", "use_cache": true,
+    "attention_bias": false, "vocab_size": 32064})");
+  j["rope_scaling"]["long_factor"] = nova::model::kPhi35MiniLongFactor;
+  j["rope_scaling"]["short_factor"] = nova::model::kPhi35MiniShortFactor;
+  return j;
+}
+
+}  // namespace
+
+TEST(HfConfig, Phi35MiniConfigParsesAndRoundTrips) {
+  const nova::Qwen2Config c = nova::parse_qwen2_config(phi35_mini_config().dump(), "phi.json");
+  EXPECT_EQ(c.model_type, "phi3");
+  EXPECT_EQ(c.head_dim, 96);
+  EXPECT_FALSE(c.attention_bias);
+  EXPECT_FALSE(c.tie_word_embeddings);
+  EXPECT_DOUBLE_EQ(c.rms_norm_eps, 1e-5);
+  EXPECT_EQ(c.sliding_window, 262144);
+  ASSERT_TRUE(c.rope_scaling.has_value());
+  EXPECT_EQ(c.rope_scaling->type, "longrope");
+  EXPECT_EQ(c.rope_scaling->original_max_position_embeddings, 4096);
+  EXPECT_DOUBLE_EQ(c.rope_scaling->factor, 32.0);  // 131072 / 4096
+  ASSERT_EQ(c.rope_scaling->short_factor.size(), 48u);
+  EXPECT_DOUBLE_EQ(c.rope_scaling->short_factor[47], 2.8399994373321533);
+  EXPECT_DOUBLE_EQ(c.rope_scaling->long_factor[0], 1.0800000429153442);
+  // sqrt(1 + ln 32 / ln 4096) = sqrt(1 + 5/12)
+  EXPECT_NEAR(nova::longrope_attention_factor(*c.rope_scaling), 1.1902380714238083, 1e-15);
+  // Written and read back: the same config, the same text.
+  const std::string text = nova::qwen2_config_json(c);
+  const nova::Qwen2Config back = nova::parse_qwen2_config(text, "back");
+  EXPECT_EQ(nova::qwen2_config_json(back), text);
+  EXPECT_EQ(back.rope_scaling->long_factor, c.rope_scaling->long_factor);
+  EXPECT_EQ(back.sliding_window, c.sliding_window);
+  EXPECT_NE(text.find("\"Phi3ForCausalLM\""), std::string::npos);
+  EXPECT_NE(text.find("\"original_max_position_embeddings\": 4096"), std::string::npos);
+  // `nova model init --arch phi3.5-mini` writes this configuration.
+  nova::Qwen2Config init = nova::model::arch_config("phi3.5-mini");
+  init.torch_dtype = "bfloat16";
+  EXPECT_EQ(nova::qwen2_config_json(init), text);
+  // The older name of the type ("su") reads as longrope.
+  nova::Json su = phi35_mini_config();
+  su["rope_scaling"]["type"] = "su";
+  EXPECT_EQ(nova::parse_qwen2_config(su.dump(), "su").rope_scaling->type, "longrope");
+}
+
+TEST(HfConfig, Phi3WhatNovaDoesNotImplementIsAOneLineErrorNamingTheKey) {
+  const std::vector<std::pair<std::function<void(nova::Json&)>, std::string>> cases = {
+      {[](nova::Json& j) { j["partial_rotary_factor"] = 0.75; },
+       "phi.json: field 'partial_rotary_factor': 0.75 is not supported (nova rotates the whole head, expected 1.0)"},
+      {[](nova::Json& j) { j["rope_scaling"]["type"] = "yarn"; },
+       "phi.json: field 'rope_scaling': type 'yarn' is not implemented for model_type phi3 (nova implements 'longrope')"},
+      {[](nova::Json& j) { j["rope_scaling"] = {{"rope_type", "llama3"}, {"factor", 8}}; },
+       "phi.json: field 'rope_scaling': type 'llama3' is not implemented for model_type phi3 (nova implements 'longrope')"},
+      {[](nova::Json& j) { j["rope_scaling"]["short_factor"].erase(0); },
+       "phi.json: field 'rope_scaling.short_factor': 47 values, expected head_dim / 2 = 48"},
+      {[](nova::Json& j) { j["rope_scaling"].erase("long_factor"); },
+       "phi.json: field 'rope_scaling.long_factor': missing (longrope needs it)"},
+      {[](nova::Json& j) { j["rope_scaling"]["long_factor"][3] = -1; },
+       "phi.json: field 'rope_scaling.long_factor[3]': must be > 0, got -1"},
+      {[](nova::Json& j) { j["rope_scaling"]["short_factor"] = 1.0; },
+       "phi.json: field 'rope_scaling.short_factor': expected an array, got number"},
+      {[](nova::Json& j) { j["attention_bias"] = true; },
+       "phi.json: field 'attention_bias': true is not supported for phi3 (its qkv_proj has no bias)"},
+      {[](nova::Json& j) { j["original_max_position_embeddings"] = 0; },
+       "phi.json: field 'original_max_position_embeddings': 0 out of range [1, 16777216]"},
+      {[](nova::Json& j) { j["sliding_window"] = "wide"; },
+       "phi.json: field 'sliding_window': expected an integer, got string"},
+  };
+  for (const auto& [edit, want] : cases) {
+    nova::Json j = phi35_mini_config();
+    edit(j);
+    EXPECT_EQ(nova::testing::error_of([&] { nova::parse_qwen2_config(j.dump(), "phi.json"); }), want);
+  }
+  // A shape whose head_dim no longer fits the lists (e.g. edited by hand) is refused by the validator.
+  nova::Qwen2Config c = nova::parse_qwen2_config(phi35_mini_config().dump(), "phi.json");
+  c.head_dim = 64;
+  EXPECT_EQ(nova::testing::error_of([&] { nova::validate_qwen2_config(c, "shape"); }),
+            "shape: field 'rope_scaling.short_factor': 48 values, expected head_dim / 2 = 32");
+  // The shape overrides of `nova model init` resample the lists instead (end points kept).
+  nova::model::ShapeOverrides o;
+  o.hidden = 256;
+  o.heads = 4;
+  o.kv_heads = 4;
+  const nova::Qwen2Config small = nova::model::apply_overrides(nova::model::arch_config("phi3.5-mini"), o);
+  ASSERT_EQ(small.rope_scaling->long_factor.size(), 32u);
+  EXPECT_DOUBLE_EQ(small.rope_scaling->long_factor.front(), nova::model::kPhi35MiniLongFactor.front());
+  EXPECT_DOUBLE_EQ(small.rope_scaling->long_factor.back(), nova::model::kPhi35MiniLongFactor.back());
+  EXPECT_EQ(nova::model::resample_factors({1.0, 3.0}, 3), (std::vector<double>{1.0, 2.0, 3.0}));
 }

@@ -15,6 +15,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/model/checkpoint.hpp"
+#include "nova/model/hf_config.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/safetensors.hpp"
 
@@ -60,7 +61,8 @@ fs::path temp_dir(const std::string& name) {
 bool have_numpy() { return std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0; }
 
 // Runs tests/model/numpy_reference.py on dir with ids → the C++ logits; returns its exit code.
-int numpy_check(Qwen2ForCausalLM& m, const fs::path& dir, const std::vector<std::vector<int64_t>>& seqs) {
+int numpy_check(Qwen2ForCausalLM& m, const fs::path& dir, const std::vector<std::vector<int64_t>>& seqs,
+                double tolerance = 1e-4) {
   nlohmann::json j;
   torch::NoGradGuard ng;
   for (const auto& s : seqs) {
@@ -76,7 +78,7 @@ int numpy_check(Qwen2ForCausalLM& m, const fs::path& dir, const std::vector<std:
   }
   std::ofstream(dir / "case.json") << j.dump();
   const std::string cmd = "/usr/bin/python3 " NOVA_SOURCE_DIR "/tests/model/numpy_reference.py " + dir.string() +
-                          " " + (dir / "case.json").string();
+                          " " + (dir / "case.json").string() + " " + std::to_string(tolerance);
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -84,6 +86,50 @@ int numpy_check(Qwen2ForCausalLM& m, const fs::path& dir, const std::vector<std:
 torch::Tensor logits_of(Qwen2ForCausalLM& m, const std::vector<int64_t>& s) {
   torch::NoGradGuard ng;
   return m->forward_ids(torch::tensor(s, torch::kInt64).unsqueeze(0));
+}
+
+// Rewrites one tensor of dir/model.safetensors as zeros of `dt` and `shape`; F32 with no shape drops it.
+void rewrite_tensor(const fs::path& dir, const std::string& name, DType dt, std::vector<int64_t> shape) {
+  auto f = SafetensorsFile::open((dir / "model.safetensors").string());
+  std::vector<TensorToWrite> ts;
+  std::vector<std::vector<char>> keep;
+  for (const auto& t : f.tensors()) {
+    if (t.name == name) {
+      if (dt == DType::F32 && shape.empty()) continue;  // drop it
+      size_t n = dtype_size(dt);
+      for (auto s : shape) n *= s;
+      keep.emplace_back(n, 0);
+      ts.push_back({t.name, dt, shape, keep.back().data(), n});
+    } else {
+      ts.push_back({t.name, t.dtype, t.shape, f.data(t), size_t(t.end - t.begin)});
+    }
+  }
+  const auto path = (dir / "model.safetensors").string();
+  auto bytes = serialize_safetensors(ts, {});
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// The message of the nova::Error load_qwen2(dir) throws ("" when it loads).
+std::string load_error(const fs::path& dir) {
+  try {
+    load_qwen2(dir.string());
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Phi-3 at the reduced shape: 4 heads / 2 KV heads of 8 (so q, k and v have different row counts
+// in qkv_proj), LongRoPE over an 8-token original context extended to 64 (factor 8, attention
+// factor sqrt(1 + ln 8 / ln 8) = sqrt 2); per-pair factors far from 1 so either list matters.
+Qwen2Config phi3_config() {
+  Qwen2Config c = tiny_config(false);
+  c.model_type = "phi3";
+  c.attention_bias = false;
+  c.rms_norm_eps = 1e-5;
+  c.max_position_embeddings = 64;
+  c.rope_scaling = longrope_scaling({1.0, 1.5, 2.5, 4.0}, {1.2, 3.0, 9.0, 20.0}, 8, 64);
+  return c;
 }
 
 }  // namespace
@@ -96,7 +142,7 @@ TEST(Qwen2, LlamaFamilyMatchesNumpyReferenceWithLlama3RopeScaling) {
   Qwen2Config c = tiny_config(false);
   c.model_type = "llama";
   c.attention_bias = false;
-  c.rope_scaling = RopeScaling{"llama3", 8.0, 1.0, 4.0, 64};
+  c.rope_scaling = RopeScaling{"llama3", 8.0, 1.0, 4.0, 64, {}, {}, std::nullopt};
   auto m = random_model(c, 5);
   for (const auto& p : m->named_parameters(true)) EXPECT_EQ(p.key().find("bias"), std::string::npos) << p.key();
   auto dir = temp_dir("np_llama");
@@ -111,6 +157,82 @@ TEST(Qwen2, LlamaFamilyMatchesNumpyReferenceWithLlama3RopeScaling) {
   auto unscaled = random_model(plain, 5);
   const std::vector<int64_t> ids = {1, 5, 9, 60, 2, 2, 7, 11, 3, 40, 41, 42};
   EXPECT_GT((logits_of(loaded, ids) - logits_of(unscaled, ids)).abs().max().item<double>(), 1e-3);
+}
+
+// Phi-3 family: the checkpoint holds fused qkv_proj / gate_up_proj (split at load, fused again at
+// save), no bias, an untied head and LongRoPE. The 12-token sequence passes the original context
+// of 8 (long factors), the 3-token one does not (short factors); NumPy agrees within 1e-5.
+TEST(Qwen2, Phi3FamilyMatchesNumpyReferenceWithFusedWeightsAndLongRope) {
+  if (!have_numpy()) GTEST_SKIP() << "python3-numpy not installed";
+  const Qwen2Config c = phi3_config();
+  auto m = random_model(c, 9);
+  auto dir = temp_dir("np_phi3");
+  save_qwen2(m, dir.string(), DType::F32);
+  EXPECT_NE(read_text_file((dir / "config.json").string()).find("\"Phi3ForCausalLM\""), std::string::npos);
+  {
+    auto f = SafetensorsFile::open((dir / "model.safetensors").string());
+    ASSERT_NE(f.find("model.layers.1.self_attn.qkv_proj.weight"), nullptr);
+    EXPECT_EQ(f.find("model.layers.1.self_attn.qkv_proj.weight")->shape, (std::vector<int64_t>{(4 + 2 * 2) * 8, 32}));
+    EXPECT_EQ(f.find("model.layers.0.mlp.gate_up_proj.weight")->shape, (std::vector<int64_t>{2 * 48, 32}));
+    EXPECT_EQ(f.find("model.layers.0.self_attn.q_proj.weight"), nullptr);
+    EXPECT_EQ(f.find("model.layers.0.mlp.up_proj.weight"), nullptr);
+    EXPECT_NE(f.find("lm_head.weight"), nullptr);
+  }
+  auto loaded = load_qwen2(dir.string());
+  // Split back bit for bit: the k rows are k_proj's, not q's or v's.
+  EXPECT_TRUE(torch::equal(loaded->model->layer_list[1]->self_attn->k_proj->weight,
+                           m->model->layer_list[1]->self_attn->k_proj->weight));
+  EXPECT_TRUE(torch::equal(loaded->model->layer_list[0]->mlp->up_proj->weight, m->model->layer_list[0]->mlp->up_proj->weight));
+  const std::vector<int64_t> longer = {1, 5, 9, 60, 2, 2, 7, 11, 3, 40, 41, 42}, shorter = {0, 33, 12};
+  EXPECT_EQ(numpy_check(loaded, dir, {longer, shorter}, 1e-5), 0);
+  // The scaling is not a no-op, and the attention factor alone changes the logits.
+  Qwen2Config plain = c;
+  plain.rope_scaling.reset();
+  auto unscaled = random_model(plain, 9);
+  EXPECT_GT((logits_of(loaded, longer) - logits_of(unscaled, longer)).abs().max().item<double>(), 1e-3);
+  Qwen2Config unit_attention = c;
+  unit_attention.rope_scaling->attention_factor = 1.0;
+  auto unit = random_model(unit_attention, 9);
+  EXPECT_GT((logits_of(loaded, shorter) - logits_of(unit, shorter)).abs().max().item<double>(), 1e-3);
+}
+
+TEST(Qwen2, Phi3LongRopePicksTheFactorListByTheLargestPosition) {
+  const RopeScaling s = *phi3_config().rope_scaling;
+  EXPECT_NEAR(longrope_attention_factor(s), std::sqrt(2.0), 1e-12);
+  auto base = rope_inverse_frequencies(8, 1e4, std::nullopt, 0);
+  // Positions 0..7 fit the original 8 tokens: short factors; position 8 needs the long ones.
+  auto inside = rope_inverse_frequencies(8, 1e4, s, 7), beyond = rope_inverse_frequencies(8, 1e4, s, 8);
+  EXPECT_NEAR((base / inside)[2].item<double>(), 2.5, 1e-12);
+  EXPECT_NEAR((base / beyond)[3].item<double>(), 20.0, 1e-12);
+  auto [cos, sin] = rotary_cos_sin(torch::zeros({1, 1}, torch::kInt64), 8, 1e4, s);
+  EXPECT_NEAR(cos[0][0][0][0].item<double>(), std::sqrt(2.0), 1e-6);  // cos 0 · attention factor
+}
+
+// A fused weight of the wrong shape, a missing one, and unfused keys under a phi3 config are
+// one-line errors naming the tensor, raised before the decoder is built.
+TEST(Qwen2, Phi3FusedWeightsOfTheWrongShapeAreOneLineErrors) {
+  auto m = random_model(phi3_config(), 10);
+  auto dir = temp_dir("phi3_bad");
+  const std::string file = (dir / "model.safetensors").string();
+  save_qwen2(m, dir.string(), DType::F32);
+  rewrite_tensor(dir, "model.layers.1.self_attn.qkv_proj.weight", DType::F32, {63, 32});
+  EXPECT_EQ(load_error(dir), file + ": model.layers.1.self_attn.qkv_proj.weight: shape [63, 32] does not match the "
+                                    "config's [64, 32] ((heads + 2 kv_heads) * head_dim, hidden_size)");
+  save_qwen2(m, dir.string(), DType::F32);
+  rewrite_tensor(dir, "model.layers.0.mlp.gate_up_proj.weight", DType::F32, {48, 32});
+  EXPECT_EQ(load_error(dir), file + ": model.layers.0.mlp.gate_up_proj.weight: shape [48, 32] does not match the "
+                                    "config's [96, 32] (2 * intermediate_size, hidden_size)");
+  save_qwen2(m, dir.string(), DType::F32);
+  rewrite_tensor(dir, "model.layers.1.mlp.gate_up_proj.weight", DType::F32, {});
+  EXPECT_EQ(load_error(dir), file + ": model.layers.1.mlp.gate_up_proj.weight: missing (phi3 stores this projection fused)");
+  // A Llama-layout checkpoint under a phi3 config.json.
+  Qwen2Config llama = phi3_config();
+  llama.model_type = "llama";
+  llama.rope_scaling.reset();
+  auto unfused = random_model(llama, 10);
+  save_qwen2(unfused, dir.string(), DType::F32);
+  write_qwen2_config((dir / "config.json").string(), phi3_config());
+  EXPECT_EQ(load_error(dir), file + ": model.layers.0.self_attn.qkv_proj.weight: missing (phi3 stores this projection fused)");
 }
 
 TEST(Qwen2, MatchesNumpyReferenceTiedF32) {
@@ -214,23 +336,7 @@ TEST(Qwen2, BadCheckpointsAreOneLineErrors) {
     }
   };
   auto rewrite = [&](const std::string& name, DType dt, std::vector<int64_t> shape) {
-    auto f = SafetensorsFile::open((dir / "model.safetensors").string());
-    std::vector<TensorToWrite> ts;
-    std::vector<std::vector<char>> keep;
-    for (const auto& t : f.tensors()) {
-      if (t.name == name) {
-        if (dt == DType::F32 && shape.empty()) continue;  // drop it
-        size_t n = dtype_size(dt);
-        for (auto s : shape) n *= s;
-        keep.emplace_back(n, 0);
-        ts.push_back({t.name, dt, shape, keep.back().data(), n});
-      } else {
-        ts.push_back({t.name, t.dtype, t.shape, f.data(t), size_t(t.end - t.begin)});
-      }
-    }
-    const auto path = (dir / "model.safetensors").string();
-    auto bytes = serialize_safetensors(ts, {});
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    rewrite_tensor(dir, name, dt, std::move(shape));
   };
   // The shapes config.json implies for the key tensors are checked before the decoder is built.
   rewrite("model.layers.0.self_attn.q_proj.weight", DType::F32, {32, 31});

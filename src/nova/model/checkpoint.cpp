@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nova/core/error.hpp"
+#include "nova/model/fused_projections.hpp"
 #include "nova/model/hf_config.hpp"
 #include "nova/model/safetensors.hpp"
 #include "nova/model/torch_util.hpp"
@@ -50,21 +51,34 @@ size_t load_parameters(torch::nn::Module& module, const std::vector<SafetensorsF
   return loaded;
 }
 
-void save_parameters(torch::nn::Module& module, const std::string& path, DType dtype,
-                     const std::map<std::string, std::string>& metadata,
-                     const std::function<bool(const std::string&)>& select, const std::string& key_prefix) {
+void save_named_tensors(const std::vector<std::pair<std::string, torch::Tensor>>& named, const std::string& path, DType dtype,
+                   const std::map<std::string, std::string>& metadata, const std::string& key_prefix) {
   auto type = to_torch_dtype(dtype);
   if (dtype != DType::F32 && dtype != DType::BF16 && dtype != DType::F16)
     throw Error(path + ": weights are saved as F32, BF16 or F16, not " + dtype_name(dtype));
   std::vector<torch::Tensor> keep;  // owns the bytes until the file is written
   std::vector<TensorToWrite> out;
-  for (const auto& item : module.named_parameters(true)) {
-    if (select && !select(item.key())) continue;
-    keep.push_back(item.value().detach().to(*type).contiguous());
+  keep.reserve(named.size());
+  for (const auto& [name, tensor] : named) {
+    keep.push_back(tensor.detach().to(*type).contiguous());
     const auto& t = keep.back();
-    out.push_back({key_prefix + item.key(), dtype, t.sizes().vec(), t.data_ptr(), static_cast<size_t>(t.nbytes())});
+    out.push_back({key_prefix + name, dtype, t.sizes().vec(), t.data_ptr(), static_cast<size_t>(t.nbytes())});
   }
   write_safetensors(path, out, metadata);
+}
+
+void save_parameters(torch::nn::Module& module, const std::string& path, DType dtype,
+                     const std::map<std::string, std::string>& metadata,
+                     const std::function<bool(const std::string&)>& select, const std::string& key_prefix) {
+  std::vector<std::pair<std::string, torch::Tensor>> named;
+  for (const auto& item : module.named_parameters(true))
+    if (!select || select(item.key())) named.emplace_back(item.key(), item.value());
+  save_named_tensors(named, path, dtype, metadata, key_prefix);
+}
+
+void save_decoder_weights(Qwen2ForCausalLM& model, const std::string& path, DType dtype,
+                          const std::function<bool(const std::string&)>& select) {
+  save_named_tensors(stored_weights(*model, model->config, select), path, dtype, {{"format", "pt"}}, "");
 }
 
 namespace {
@@ -72,12 +86,12 @@ namespace {
 // config saying hidden_size 8192 over a small checkpoint once allocated 1.8 GB first.
 void check_config_matches_checkpoint(const Qwen2Config& c, const std::vector<SafetensorsFile>& files,
                                      const std::string& config_path) {
-  const std::map<std::string, std::vector<int64_t>> expected = {
-      {"model.embed_tokens.weight", {c.vocab_size, c.hidden_size}},
-      {"model.layers.0.self_attn.q_proj.weight", {int64_t(c.num_attention_heads) * c.head_dim, c.hidden_size}},
-      {"model.layers.0.self_attn.k_proj.weight", {int64_t(c.num_key_value_heads) * c.head_dim, c.hidden_size}},
-      {"model.layers.0.mlp.gate_proj.weight", {c.intermediate_size, c.hidden_size}},
-  };
+  std::map<std::string, std::vector<int64_t>> expected = {{"model.embed_tokens.weight", {c.vocab_size, c.hidden_size}}};
+  if (!stores_fused_projections(c)) {  // fused ones: every layer's by check_fused_weights
+    expected["model.layers.0.self_attn.q_proj.weight"] = {int64_t(c.num_attention_heads) * c.head_dim, c.hidden_size};
+    expected["model.layers.0.self_attn.k_proj.weight"] = {int64_t(c.num_key_value_heads) * c.head_dim, c.hidden_size};
+    expected["model.layers.0.mlp.gate_proj.weight"] = {c.intermediate_size, c.hidden_size};
+  }
   const std::string last_layer = "model.layers." + std::to_string(c.num_hidden_layers - 1) + ".";
   const std::string past_last = "model.layers." + std::to_string(c.num_hidden_layers) + ".";
   bool has_last = false;
@@ -105,10 +119,13 @@ Qwen2ForCausalLM load_qwen2(const std::string& dir) {
   std::vector<SafetensorsFile> files;
   for (const auto& path : resolve_checkpoint_files(dir)) files.push_back(SafetensorsFile::open(path));
   check_config_matches_checkpoint(cfg, files, config_path);
+  check_fused_weights(cfg, files);  // phi3: every fused shape, before the decoder is allocated
   Qwen2ForCausalLM m(cfg);
   LoadOptions opt;
   opt.may_be_missing = [](const std::string&) { return false; };
+  opt.select = [&cfg](const std::string& name) { return !is_fused_part(cfg, name); };
   load_parameters(*m, files, opt);
+  load_fused_weights(*m, cfg, files);
   m->eval();
   return m;
 }
@@ -120,8 +137,7 @@ void save_qwen2(Qwen2ForCausalLM& m, const std::string& dir, DType dtype) {
   write_qwen2_config((std::filesystem::path(dir) / "config.json").string(), cfg);
   // LoRA adapters are saved separately (lora_adapter.hpp); a merged adapter is part of W.
   auto base_only = [](const std::string& n) { return n.find(".lora_") == std::string::npos; };
-  save_parameters(*m, (std::filesystem::path(dir) / "model.safetensors").string(), dtype, {{"format", "pt"}},
-                  base_only);
+  save_decoder_weights(m, (std::filesystem::path(dir) / "model.safetensors").string(), dtype, base_only);
 }
 
 }  // namespace nova::model

@@ -3,6 +3,9 @@
 // does: DIR/adapter_config.json (peft_type LORA, r, lora_alpha, lora_dropout, target_modules) and
 // DIR/adapter_model.safetensors with keys
 //   base_model.model.model.layers.N.self_attn.{q,k,v,o}_proj.lora_{A,B}.weight
+// (Phi-3: {qkv,o}_proj, the qkv_proj adapter split into nova's q/k/v on load and fused on save;
+// a phi3 model's q/k/v adapters must then share lora_A, so LoRA training of a phi3 base, whose
+// default targets are q/k/v/o, is refused at attach_lora),
 // plus, when the embeddings were trained too (docs/design.md §1.4), base_model.model.model.embed_tokens.weight
 // and base_model.model.lm_head.weight.
 #include <string>
@@ -13,6 +16,11 @@
 namespace nova::model {
 
 inline constexpr const char* kPeftPrefix = "base_model.model.";
+
+// The attention projections a family's PEFT adapters target: q_proj, k_proj, v_proj, o_proj
+// (Qwen2, Llama); qkv_proj, o_proj (Phi-3, whose one qkv_proj adapter nova holds as q/k/v
+// adapters sharing lora_A — exact, fused_projections.hpp). Other names are refused.
+std::vector<std::string> peft_attention_targets(const Qwen2Config& c);
 
 struct LoraConfig {
   LoraSettings settings;  // r, alpha, dropout

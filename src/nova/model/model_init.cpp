@@ -1,5 +1,6 @@
 #include "nova/model/model_init.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include <torch/torch.h>
@@ -8,11 +9,34 @@
 #include "nova/model/bpe_trainer.hpp"
 #include "nova/model/checkpoint.hpp"
 #include "nova/model/nova_lm.hpp"
+#include "nova/model/phi3_longrope_factors.hpp"
 #include "nova/model/prompt.hpp"
 #include "nova/model/tokenizer.hpp"
 
 namespace nova::model {
 namespace fs = std::filesystem;
+
+std::vector<double> resample_factors(const std::vector<double>& f, size_t n) {
+  if (f.empty() || n == 0) return {};
+  std::vector<double> out(n);
+  for (size_t j = 0; j < n; ++j) {
+    // Position of pair j on the original list's index axis [0, f.size() − 1].
+    const double x = n == 1 ? 0.0 : double(j) * double(f.size() - 1) / double(n - 1);
+    const size_t i = std::min(size_t(x), f.size() - 1);
+    const double t = x - double(i);
+    out[j] = i + 1 < f.size() ? (1.0 - t) * f[i] + t * f[i + 1] : f[i];
+  }
+  return out;
+}
+
+Qwen2Config fit_longrope_factors(Qwen2Config c) {
+  if (!c.rope_scaling || c.rope_scaling->type != "longrope") return c;
+  const size_t pairs = size_t(c.head_dim / 2);
+  auto& s = *c.rope_scaling;
+  if (s.short_factor.size() != pairs) s.short_factor = resample_factors(s.short_factor, pairs);
+  if (s.long_factor.size() != pairs) s.long_factor = resample_factors(s.long_factor, pairs);
+  return c;
+}
 
 Qwen2Config arch_config(const std::string& arch) {
   Qwen2Config c;
@@ -59,10 +83,34 @@ Qwen2Config arch_config(const std::string& arch) {
     c.rms_norm_eps = 1e-5;
     c.tie_word_embeddings = true;
     c.attention_bias = false;
-    c.rope_scaling = RopeScaling{"llama3", 32.0, 1.0, 4.0, 8192};
+    c.rope_scaling = RopeScaling{"llama3", 32.0, 1.0, 4.0, 8192, {}, {}, std::nullopt};
     return c;
+  } else if (arch == "phi3.5-mini" || arch == "phi3-tiny") {
+    // Phi-3.5-mini's published config.json (32 heads of 96, multi-head attention, untied head,
+    // LongRoPE over a 4096-token original context extended to 131072); phi3-tiny: the same family
+    // at the tiny shape, its factor lists resampled to head_dim / 2.
+    const bool tiny = arch == "phi3-tiny";
+    c.model_type = "phi3";
+    c.vocab_size = tiny ? 512 : 32064;
+    c.hidden_size = tiny ? 128 : 3072;
+    c.intermediate_size = tiny ? 384 : 8192;
+    c.num_hidden_layers = tiny ? 4 : 32;
+    c.num_attention_heads = tiny ? 4 : 32;
+    c.num_key_value_heads = tiny ? 4 : 32;
+    c.head_dim = tiny ? 32 : 96;
+    c.max_position_embeddings = 131072;
+    c.rope_theta = 10000.0;
+    c.rms_norm_eps = 1e-5;
+    c.tie_word_embeddings = false;
+    c.attention_bias = false;
+    c.sliding_window = 262144;
+    c.rope_scaling = longrope_scaling({kPhi35MiniShortFactor.begin(), kPhi35MiniShortFactor.end()},
+                                      {kPhi35MiniLongFactor.begin(), kPhi35MiniLongFactor.end()}, 4096,
+                                      c.max_position_embeddings);
+    return fit_longrope_factors(c);
   } else {
-    throw Error("unknown --arch '" + arch + "' (expected qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b, tiny or llama-tiny)");
+    throw Error("unknown --arch '" + arch +
+                "' (expected qwen2.5-0.5b, qwen2.5-1.5b, llama3.2-3b, phi3.5-mini, tiny, llama-tiny or phi3-tiny)");
   }
   c.rope_theta = 1e6;
   c.rms_norm_eps = 1e-6;
@@ -95,6 +143,7 @@ Qwen2Config apply_overrides(Qwen2Config c, const ShapeOverrides& o) {
                 std::to_string(c.num_key_value_heads));
   c.head_dim = c.hidden_size / c.num_attention_heads;
   if (c.head_dim % 2) throw Error("--hidden / --heads must be even (rotary embedding), got " + std::to_string(c.head_dim));
+  c = fit_longrope_factors(c);
   validate_qwen2_config(c, "model shape");  // incl. the memory budget, before anything is allocated
   return c;
 }

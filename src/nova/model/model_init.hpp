@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nova/data/class_split.hpp"
 #include "nova/model/hf_config.hpp"
@@ -22,12 +23,21 @@ struct NovaLm;
 // "qwen2.5-0.5b": the authors' base model shape (24 layers, d 896, 14/2 heads, MLP 4864,
 // vocab 151936, θ 1e6, tied). "tiny": our CPU shape (4 layers, d 128, 4/2 heads, MLP 384,
 // vocab = the compact tokenizer's size rounded up to a multiple of 64).
+// "qwen2.5-1.5b", "llama3.2-3b", "phi3.5-mini": those published shapes; "llama-tiny",
+// "phi3-tiny": those families at the tiny shape.
 Qwen2Config arch_config(const std::string& arch);
+
+// A LongRoPE factor list (one per rotary pair) resampled to n pairs: linear in the pair index,
+// end points kept — for a shrunk head_dim, whose pairs span the same frequency range.
+std::vector<double> resample_factors(const std::vector<double>& factors, size_t n);
+// The config with its longrope factor lists fitted to head_dim / 2 (unchanged otherwise).
+Qwen2Config fit_longrope_factors(Qwen2Config c);
 
 struct ShapeOverrides {  // `nova model init --layers … --hidden …`
   std::optional<int> layers, hidden, heads, kv_heads, intermediate, vocab;
 };
-// Applies overrides; head_dim follows hidden / heads. Throws nova::Error on inconsistent values.
+// Applies overrides; head_dim follows hidden / heads (a longrope config's factor lists are
+// resampled to it). Throws nova::Error on inconsistent values.
 Qwen2Config apply_overrides(Qwen2Config c, const ShapeOverrides& o);
 
 // A byte-level BPE trained on NOVA prompts for `split`'s labels (` Yes`, ` No` single tokens,

@@ -55,28 +55,6 @@ torch::Tensor Qwen2RMSNormImpl::forward(const torch::Tensor& x) {
   return weight * h.to(in_type);
 }
 
-std::pair<torch::Tensor, torch::Tensor> rotary_cos_sin(const torch::Tensor& position_ids, int64_t head_dim,
-                                                        double theta, const std::optional<RopeScaling>& scaling) {
-  // inv_freq[i] = θ^(−2i/hd), i < hd/2; angle[b, t, i] = pos[b, t] · inv_freq[i].
-  auto inv64 = torch::pow(theta, torch::arange(0, head_dim, 2, torch::kFloat64) / double(head_dim)).reciprocal();
-  if (scaling) {
-    // Llama-3 ("llama3"): long wavelengths λ = 2π / f slowed by `factor`, short ones kept, the band
-    // between blended by s = (L / λ − low) / (high − low), L the original context [tokens].
-    const double L = scaling->original_max_position_embeddings, low = scaling->low_freq_factor,
-                 high = scaling->high_freq_factor, factor = scaling->factor;
-    auto wavelen = (2.0 * M_PI) / inv64;
-    auto scaled = torch::where(wavelen > L / low, inv64 / factor, inv64);
-    auto s = (L / wavelen - low) / (high - low);
-    auto smoothed = (1.0 - s) * scaled / factor + s * scaled;
-    auto medium = (wavelen >= L / high) & (wavelen <= L / low);
-    inv64 = torch::where(medium, smoothed, scaled);
-  }
-  auto inv_freq = inv64.to(torch::kFloat32);
-  auto angle = position_ids.to(torch::kFloat32).unsqueeze(-1) * inv_freq;  // [B, T, hd/2]
-  auto emb = torch::cat({angle, angle}, -1).unsqueeze(1);                   // [B, 1, T, hd]
-  return {emb.cos(), emb.sin()};
-}
-
 Qwen2AttentionImpl::Qwen2AttentionImpl(const Qwen2Config& c)
     : heads(c.num_attention_heads), kv_heads(c.num_key_value_heads), head_dim(c.head_dim) {
   const int64_t d = c.hidden_size;

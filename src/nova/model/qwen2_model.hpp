@@ -14,6 +14,7 @@
 
 #include "nova/model/hf_config.hpp"
 #include "nova/model/lora_linear.hpp"
+#include "nova/model/rotary_embedding.hpp"  // rotary_cos_sin
 
 namespace nova::model {
 
@@ -34,12 +35,6 @@ class Qwen2RMSNormImpl : public torch::nn::Module {
   double eps_;
 };
 TORCH_MODULE(Qwen2RMSNorm);
-
-// cos/sin tables for explicit positions: position_ids [B, T] → each [B, 1, T, head_dim] (f32);
-// `scaling` (Llama-3's rope_scaling) rescales the frequencies first.
-std::pair<torch::Tensor, torch::Tensor> rotary_cos_sin(const torch::Tensor& position_ids, int64_t head_dim,
-                                                        double theta,
-                                                        const std::optional<RopeScaling>& scaling = std::nullopt);
 
 class Qwen2AttentionImpl : public torch::nn::Module {
  public:

@@ -73,8 +73,9 @@ void export_model(const std::string& out_dir, model::NovaLm& m, TrainMethod meth
   fs::create_directories(tmp, ec);
   if (ec) throw Error(tmp.string() + ": cannot create: " + ec.message());
   write_qwen2_config((tmp / "config.json").string(), m.lm->config);
-  model::save_parameters(*m.lm, (tmp / "model.safetensors").string(), DType::F32, {{"format", "pt"}},
-                         [](const std::string& n) { return !is_lora_name(n); });
+  // In the family's stored layout (phi3: fused projections), so the directory loads as it was read.
+  model::save_decoder_weights(m.lm, (tmp / "model.safetensors").string(), DType::F32,
+                              [](const std::string& n) { return !is_lora_name(n); });
   m.tokenizer->save((tmp / "tokenizer.json").string());
   model::save_geo_components(m.geo, (tmp / model::kGeoComponentsFile).string());
   if (method == TrainMethod::Lora) model::save_lora_adapter(m.lm, lc, tmp.string());
