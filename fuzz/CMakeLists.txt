@@ -13,7 +13,8 @@ set(model_dir ${CMAKE_SOURCE_DIR}/src/nova/model)
 add_executable(fuzz_safetensors fuzz_safetensors.cpp ${model_dir}/safetensors.cpp ${model_dir}/json_util.cpp ${core_srcs})
 find_package(ICU COMPONENTS uc)
 add_executable(fuzz_tokenizer fuzz_tokenizer.cpp ${model_dir}/tokenizer.cpp ${model_dir}/tokenizer_regex.cpp
-  ${model_dir}/tokenizer_unicode.cpp ${model_dir}/tokenizer_byte_level.cpp ${model_dir}/json_util.cpp ${core_srcs})
+  ${model_dir}/tokenizer_unicode.cpp ${model_dir}/tokenizer_byte_level.cpp ${model_dir}/tokenizer_metaspace.cpp
+  ${model_dir}/json_util.cpp ${core_srcs})
 target_link_libraries(fuzz_tokenizer PRIVATE PkgConfig::PCRE2 ICU::uc)
 foreach(t fuzz_safetensors fuzz_tokenizer)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -1,5 +1,6 @@
 #include "nova/model/nova_lm.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "nova/core/error.hpp"
@@ -10,6 +11,17 @@
 namespace nova::model {
 namespace fs = std::filesystem;
 
+int decision_token_id(const Tokenizer& tok, std::string_view answer, const std::string& where) {
+  // The prompt ends with this cue and the model's next token is the answer.
+  const std::string cue = "Answer:";
+  const std::vector<int> before = tok.encode(cue), with = tok.encode(cue + std::string(answer));
+  const bool one_more = with.size() == before.size() + 1 && std::equal(before.begin(), before.end(), with.begin());
+  if (!one_more)
+    throw Error(where + ": tokenizer: \"" + std::string(answer) + "\" after \"" + cue + "\" must be one token, got " +
+                std::to_string(with.size() >= before.size() ? with.size() - before.size() : with.size()));
+  return with.back();
+}
+
 std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, GeoComponents geo, std::shared_ptr<Tokenizer> tok,
                                            const std::string& where) {
   auto m = std::make_shared<NovaLm>();
@@ -19,15 +31,8 @@ std::shared_ptr<NovaLm> NovaLm::from_parts(Qwen2ForCausalLM lm, GeoComponents ge
   // A stock Qwen2.5 tokenizer lacks `<box>`; the method adds it as one special token (id 151665).
   if (!tok->token_id(kBoxToken)) tok->add_special_token(kBoxToken);
   m->box_id = *tok->token_id(kBoxToken);
-  auto single = [&](const char* text) {
-    auto ids = tok->encode(text);
-    if (ids.size() != 1)
-      throw Error(where + ": tokenizer: \"" + std::string(text) + "\" must be one token, got " +
-                  std::to_string(ids.size()));
-    return ids[0];
-  };
-  m->yes_id = single(kYesToken);
-  m->no_id = single(kNoToken);
+  m->yes_id = decision_token_id(*tok, kYesToken, where);
+  m->no_id = decision_token_id(*tok, kNoToken, where);
   const int V = lm->config.vocab_size;
   for (int id : {m->box_id, m->yes_id, m->no_id})
     if (id < 0 || id >= V)

@@ -8,12 +8,19 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include "nova/model/geo_components.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/tokenizer.hpp"
 
 namespace nova::model {
+
+// The id of the decision token `answer` (" Yes" / " No") where the model answers: right after the
+// prompt's final "Answer:". A byte-level tokenizer gives " Yes" alone the same id; a
+// SentencePiece-style one writes " Yes" alone as "▁" "▁Yes" but "Answer: Yes" as … "▁Yes".
+// Throws "where: tokenizer: ..." when the answer takes more than one token there.
+int decision_token_id(const Tokenizer& tok, std::string_view answer, const std::string& where);
 
 struct NovaLm {
   Qwen2ForCausalLM lm{nullptr};

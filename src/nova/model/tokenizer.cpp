@@ -82,8 +82,9 @@ Tokenizer& Tokenizer::operator=(Tokenizer&&) noexcept = default;
 
 Tokenizer::Tokenizer(const Tokenizer& o)
     : vocab_(o.vocab_), id_to_token_(o.id_to_token_), has_vocab_id_(o.has_vocab_id_), merges_(o.merges_),
-      merge_rank_(o.merge_rank_), ignore_merges_(o.ignore_merges_), unk_token_(o.unk_token_), nfc_(o.nfc_),
-      pre_steps_(o.pre_steps_), normalizer_json_(o.normalizer_json_), pre_tokenizer_json_(o.pre_tokenizer_json_),
+      merge_rank_(o.merge_rank_), byte_level_(o.byte_level_), byte_fallback_(o.byte_fallback_), fuse_unk_(o.fuse_unk_),
+      unk_id_(o.unk_id_), ignore_merges_(o.ignore_merges_), unk_token_(o.unk_token_), norm_steps_(o.norm_steps_),
+      pre_steps_(o.pre_steps_), metaspace_decoder_(o.metaspace_decoder_), normalizer_json_(o.normalizer_json_), pre_tokenizer_json_(o.pre_tokenizer_json_),
       post_processor_json_(o.post_processor_json_), decoder_json_(o.decoder_json_), added_(o.added_),
       added_by_content_(o.added_by_content_), added_by_id_(o.added_by_id_), added_by_first_byte_(o.added_by_first_byte_),
       cache_(std::make_unique<WordCache>()) {
@@ -103,7 +104,8 @@ Tokenizer Tokenizer::from_json_text(std::string_view text, const std::string& wh
   return from_json(parse_json_text(text, where), where);
 }
 
-// model.type / dropout / prefixes / byte_fallback / ignore_merges / unk_token: what byte-level BPE allows.
+// model.type / dropout / prefixes / byte_fallback / fuse_unk / ignore_merges / unk_token: what BPE
+// of the tokenizer's kind allows (byte fallback: SentencePiece-style only).
 void Tokenizer::read_model_options(const Json& model, const std::string& where) {
   if (auto it = model.find("type"); it != model.end()) {
     const std::string type = json_string(*it, where, "model.type");
@@ -116,8 +118,10 @@ void Tokenizer::read_model_options(const Json& model, const std::string& where) 
     if (it != model.end() && !it->is_null() && !json_string(*it, where, json_field_path("model", key)).empty())
       throw Error(where + ": field 'model." + key + "': not supported by byte-level BPE (must be empty)");
   }
-  if (optional_bool(model, "byte_fallback", false, where, "model"))
+  byte_fallback_ = optional_bool(model, "byte_fallback", false, where, "model");
+  if (byte_fallback_ && byte_level_)
     throw Error(where + ": field 'model.byte_fallback': not supported (byte-level BPE needs none)");
+  fuse_unk_ = optional_bool(model, "fuse_unk", false, where, "model");
   ignore_merges_ = optional_bool(model, "ignore_merges", false, where, "model");
   if (auto it = model.find("unk_token"); it != model.end()) {
     if (!it->is_null()) json_string(*it, where, "model.unk_token");
@@ -148,6 +152,10 @@ void Tokenizer::read_vocab(const Json& model, const std::string& where) {
     id_to_token_[id] = tok;
     has_vocab_id_[id] = 1;
   }
+  if (!byte_level_) {
+    read_sentencepiece_symbols(where);
+    return;
+  }
   const auto& alphabet = byte_level_alphabet();
   for (int b = 0; b < 256; ++b) {
     std::string ch;
@@ -159,6 +167,25 @@ void Tokenizer::read_vocab(const Json& model, const std::string& where) {
       throw Error(where + ": field 'model.vocab': no byte-level token " + show(ch) + " for byte " + buf +
                   " (only byte-level BPE vocabularies are supported)");
     }
+    byte_ids_[b] = it->second;
+  }
+}
+
+// SentencePiece-style: the unknown token (when named) and, with byte_fallback, one "<0xNN>" token
+// per byte.
+void Tokenizer::read_sentencepiece_symbols(const std::string& where) {
+  if (unk_token_.is_string()) {
+    auto it = vocab_.find(unk_token_.get<std::string>());
+    if (it == vocab_.end())
+      throw Error(where + ": field 'model.unk_token': " + show(unk_token_.get<std::string>()) + " is not in the vocabulary");
+    unk_id_ = it->second;
+  }
+  if (!byte_fallback_) return;
+  for (int b = 0; b < 256; ++b) {
+    const std::string t = byte_fallback_token(static_cast<uint8_t>(b));
+    auto it = vocab_.find(t);
+    if (it == vocab_.end())
+      throw Error(where + ": field 'model.vocab': no byte-fallback token " + show(t) + " (model.byte_fallback is true)");
     byte_ids_[b] = it->second;
   }
 }
@@ -226,7 +253,7 @@ void Tokenizer::read_added_tokens(const Json& list, const std::string& where) {
   }
 }
 
-// normalizer: none or NFC (alone or in a Sequence).
+// normalizer: none, or NFC, Prepend and Replace (a String pattern) steps, alone or in a Sequence.
 void Tokenizer::read_normalizer(const Json& root, const std::string& where) {
   normalizer_json_ = root.contains("normalizer") ? root["normalizer"] : Json();
   std::vector<std::pair<const Json*, std::string>> norms;
@@ -236,23 +263,36 @@ void Tokenizer::read_normalizer(const Json& root, const std::string& where) {
     norms.pop_back();
     const std::string type = json_string(require_member(*n, "type", where, field), where, field + ".type");
     if (type == "NFC") {
-      nfc_ = true;
+      norm_steps_.push_back({NormStep::Kind::NFC, "", ""});
+    } else if (type == "Prepend") {
+      norm_steps_.push_back({NormStep::Kind::Prepend, json_string(require_member(*n, "prepend", where, field), where, field + ".prepend"), ""});
+    } else if (type == "Replace") {
+      const Json& pat = require_member(*n, "pattern", where, field);
+      require_object(pat, where, field + ".pattern");
+      if (!pat.contains("String"))
+        throw Error(where + ": field '" + field + ".pattern': only a String pattern is supported (no Regex)");
+      const std::string from = json_string(pat["String"], where, field + ".pattern.String");
+      if (from.empty()) throw Error(where + ": field '" + field + ".pattern.String': empty");
+      norm_steps_.push_back({NormStep::Kind::Replace, from,
+                             json_string(require_member(*n, "content", where, field), where, field + ".content")});
     } else if (type == "Sequence") {
       const Json& list = require_member(*n, "normalizers", where, field);
       if (!list.is_array()) throw Error(where + ": field '" + field + ".normalizers': expected an array, got " + json_type_name(list));
       for (size_t i = list.size(); i-- > 0;) norms.emplace_back(&list[i], field + ".normalizers[" + std::to_string(i) + "]");
     } else {
-      throw Error(where + ": field '" + field + ".type': normalizer '" + type + "' is not supported (only NFC)");
+      throw Error(where + ": field '" + field + ".type': normalizer '" + type + "' is not supported (NFC, Prepend, Replace)");
     }
   }
 }
 
-// pre_tokenizer: Split (Isolated regex) and ByteLevel steps, possibly in a Sequence.
+// pre_tokenizer: Split (Isolated regex) and ByteLevel steps, possibly in a Sequence (byte-level
+// BPE), or none / Metaspace (SentencePiece-style BPE: then the "▁" replacement must come from the
+// normaliser or the Metaspace step). Decides which kind the tokenizer is.
 void Tokenizer::read_pre_tokenizer(const Json& root, const std::string& where) {
   pre_tokenizer_json_ = root.contains("pre_tokenizer") ? root["pre_tokenizer"] : Json();
   std::vector<std::pair<const Json*, std::string>> stack;
   if (!pre_tokenizer_json_.is_null()) stack.emplace_back(&pre_tokenizer_json_, "pre_tokenizer");
-  bool has_byte_level = false;
+  bool has_byte_level = false, has_metaspace = false;
   while (!stack.empty()) {
     auto [p, field] = stack.back();
     stack.pop_back();
@@ -272,44 +312,79 @@ void Tokenizer::read_pre_tokenizer(const Json& root, const std::string& where) {
       if (behavior != "Isolated")
         throw Error(where + ": field '" + field + ".behavior': '" + behavior + "' is not supported (only Isolated)");
       if (optional_bool(*p, "invert", false, where, field)) throw Error(where + ": field '" + field + ".invert': true is not supported");
-      PreStep s{PreStep::Kind::Split, std::make_shared<const PretokenizerRegex>(regex, where + ": field '" + field + ".pattern'"), false};
+      PreStep s{PreStep::Kind::Split, std::make_shared<const PretokenizerRegex>(regex, where + ": field '" + field + ".pattern'"), false, nullptr};
       pre_steps_.push_back(std::move(s));
     } else if (type == "ByteLevel") {
       has_byte_level = true;
-      PreStep s{PreStep::Kind::ByteLevel, nullptr, optional_bool(*p, "add_prefix_space", true, where, field)};
+      PreStep s{PreStep::Kind::ByteLevel, nullptr, optional_bool(*p, "add_prefix_space", true, where, field), nullptr};
       if (optional_bool(*p, "use_regex", true, where, field)) s.regex = std::make_shared<const PretokenizerRegex>(kGpt2Pattern, where);
       pre_steps_.push_back(std::move(s));
+    } else if (type == "Metaspace") {
+      has_metaspace = true;
+      auto m = std::make_shared<MetaspaceStep>();
+      if (p->contains("replacement")) m->replacement = json_string((*p)["replacement"], where, field + ".replacement");
+      if (m->replacement.empty()) throw Error(where + ": field '" + field + ".replacement': empty");
+      if (p->contains("prepend_scheme")) {
+        m->prepend_scheme = json_string((*p)["prepend_scheme"], where, field + ".prepend_scheme");
+        if (m->prepend_scheme != "always" && m->prepend_scheme != "first" && m->prepend_scheme != "never")
+          throw Error(where + ": field '" + field + ".prepend_scheme': '" + m->prepend_scheme +
+                      "' is not one of always, first, never");
+      } else if (!optional_bool(*p, "add_prefix_space", true, where, field)) {
+        m->prepend_scheme = "never";  // the older form of the option
+      }
+      m->split = optional_bool(*p, "split", true, where, field);
+      PreStep s{PreStep::Kind::Metaspace, nullptr, false, std::move(m)};
+      pre_steps_.push_back(std::move(s));
     } else {
-      throw Error(where + ": field '" + field + ".type': pre-tokenizer '" + type + "' is not supported (Split, ByteLevel, Sequence)");
+      throw Error(where + ": field '" + field + ".type': pre-tokenizer '" + type +
+                  "' is not supported (Split, ByteLevel, Metaspace, Sequence)");
     }
   }
-  if (!has_byte_level)
-    throw Error(where + ": field 'pre_tokenizer': no ByteLevel step (only byte-level BPE tokenizers are supported)");
+  if (has_byte_level && has_metaspace)
+    throw Error(where + ": field 'pre_tokenizer': both ByteLevel and Metaspace steps (one kind of BPE only)");
+  byte_level_ = has_byte_level;
+  if (byte_level_) return;
+  // SentencePiece-style: spaces must become "▁" somewhere, and nothing but Metaspace may split.
+  const bool replaces_spaces = has_metaspace || std::any_of(norm_steps_.begin(), norm_steps_.end(), [](const NormStep& n) {
+                                 return n.kind == NormStep::Kind::Replace && n.text == " " && n.replacement == kMetaspace;
+                               });
+  if (!replaces_spaces)
+    throw Error(where + ": field 'pre_tokenizer': no ByteLevel step and no metaspace (\"▁\") replacement of spaces "
+                "(only byte-level or SentencePiece-style BPE tokenizers are supported)");
+  for (const PreStep& st : pre_steps_)
+    if (st.kind != PreStep::Kind::Metaspace)
+      throw Error(where + ": field 'pre_tokenizer': a Split step in a SentencePiece-style tokenizer is not supported");
 }
 
-// post_processor is kept as written; decoder: none or ByteLevel.
+// post_processor is kept as written; decoder: none or ByteLevel (byte-level BPE), the
+// SentencePiece chain (tokenizer_metaspace.hpp) otherwise.
 void Tokenizer::read_decoder(const Json& root, const std::string& where) {
   post_processor_json_ = root.contains("post_processor") ? root["post_processor"] : Json();
   decoder_json_ = root.contains("decoder") ? root["decoder"] : Json();
-  if (!decoder_json_.is_null()) {
+  if (!byte_level_) {
+    if (decoder_json_.is_null()) throw Error(where + ": missing field 'decoder' (a SentencePiece-style tokenizer needs one)");
+    require_object(decoder_json_, where, "decoder");
+    metaspace_decoder_ = std::make_shared<MetaspaceDecoder>(MetaspaceDecoder::from_json(decoder_json_, where));
+  } else if (!decoder_json_.is_null()) {
     const std::string type = json_string(require_member(decoder_json_, "type", where, "decoder"), where, "decoder.type");
     if (type != "ByteLevel") throw Error(where + ": field 'decoder.type': decoder '" + type + "' is not supported (only ByteLevel)");
   }
 }
 
-// A tokenizer.json as Hugging Face `tokenizers` writes it; only what byte-level BPE needs is
-// accepted, anything else is an error naming the field.
+// A tokenizer.json as Hugging Face `tokenizers` writes it; only what byte-level or
+// SentencePiece-style BPE needs is accepted, anything else is an error naming the field. The
+// pipeline is read first: it decides the kind, which decides what the model section must hold.
 Tokenizer Tokenizer::from_json(const Json& root, const std::string& where) {
   if (!root.is_object()) throw Error(where + ": expected a JSON object, got " + json_type_name(root));
   Tokenizer t;
   const Json& model = require_member(root, "model", where);
   require_object(model, where, "model");
+  t.read_normalizer(root, where);
+  t.read_pre_tokenizer(root, where);
   t.read_model_options(model, where);
   t.read_vocab(model, where);
   t.read_merges(model, where);
   if (auto it = root.find("added_tokens"); it != root.end() && !it->is_null()) t.read_added_tokens(*it, where);
-  t.read_normalizer(root, where);
-  t.read_pre_tokenizer(root, where);
   t.read_decoder(root, where);
   t.index_added_tokens();
   return t;
@@ -364,14 +439,30 @@ std::vector<Tokenizer::Segment> Tokenizer::split_added(std::string_view text, bo
   return out;
 }
 
-void Tokenizer::pretokenize(std::string_view text, std::vector<std::string>& pieces) const {
+std::string Tokenizer::normalize(std::string_view text) const {
+  std::string s(text);
+  for (const NormStep& n : norm_steps_) {
+    switch (n.kind) {
+      case NormStep::Kind::NFC: s = nfc_normalize(s); break;
+      case NormStep::Kind::Prepend: if (!s.empty()) s = n.text + s; break;  // an empty text stays empty
+      case NormStep::Kind::Replace: s = replace_all(s, n.text, n.replacement); break;
+    }
+  }
+  return s;
+}
+
+// `at_input_start`: the text begins the whole input (no added token before it), for Metaspace's
+// prepend_scheme "first".
+void Tokenizer::pretokenize(std::string_view text, bool at_input_start, std::vector<std::string>& pieces) const {
   pieces.clear();
   pieces.emplace_back(text);
   std::vector<std::string> next;
   for (const PreStep& step : pre_steps_) {
     next.clear();
     for (const std::string& p : pieces) {
-      if (step.kind == PreStep::Kind::ByteLevel && step.add_prefix_space && (p.empty() || p[0] != ' ')) {
+      if (step.kind == PreStep::Kind::Metaspace) {
+        for (auto& v : step.metaspace->apply(p, at_input_start)) next.push_back(std::move(v));
+      } else if (step.kind == PreStep::Kind::ByteLevel && step.add_prefix_space && (p.empty() || p[0] != ' ')) {
         const std::string spaced = " " + p;
         if (step.regex) for (auto v : step.regex->split_isolated(spaced)) next.emplace_back(v);
         else next.push_back(spaced);
@@ -385,8 +476,32 @@ void Tokenizer::pretokenize(std::string_view text, std::vector<std::string>& pie
   }
 }
 
-// Byte-level BPE of one pre-token: start from one symbol per byte and repeatedly merge the
-// adjacent pair of lowest rank (leftmost among equals), as the reference's priority queue does.
+// The symbols BPE starts from. Byte-level: one per byte. SentencePiece-style: one per character
+// in the vocabulary; any other character as its "<0xNN>" byte tokens (byte_fallback), else the
+// unknown token (consecutive ones fused with fuse_unk), as the reference's BPE model does.
+void Tokenizer::initial_symbols(const std::string& piece, std::vector<int>& sym) const {
+  sym.clear();
+  if (byte_level_) {
+    for (unsigned char c : piece) sym.push_back(byte_ids_[c]);
+    return;
+  }
+  for (size_t i = 0; i < piece.size();) {
+    const size_t n = utf8_char_length(piece, i);
+    auto it = vocab_.find(piece.substr(i, n));
+    if (it != vocab_.end()) {
+      sym.push_back(it->second);
+    } else if (byte_fallback_) {
+      for (size_t k = 0; k < n; ++k) sym.push_back(byte_ids_[static_cast<unsigned char>(piece[i + k])]);
+    } else {
+      if (unk_id_ < 0) throw Error("tokenizer: " + show(piece.substr(i, n)) + " is not in the vocabulary and there is no unk_token");
+      if (!(fuse_unk_ && !sym.empty() && sym.back() == unk_id_)) sym.push_back(unk_id_);
+    }
+    i += n;
+  }
+}
+
+// BPE of one pre-token: start from its initial symbols and repeatedly merge the adjacent pair of
+// lowest rank (leftmost among equals), as the reference's priority queue does.
 void Tokenizer::bpe_word(const std::string& piece, std::vector<int>& out) const {
   {
     std::lock_guard<std::mutex> lock(cache_->mu);
@@ -398,14 +513,15 @@ void Tokenizer::bpe_word(const std::string& piece, std::vector<int>& out) const 
   }
   std::vector<int> ids;
   if (ignore_merges_) {
-    auto it = vocab_.find(bytes_to_byte_level(piece));
+    auto it = vocab_.find(byte_level_ ? bytes_to_byte_level(piece) : piece);
     if (it != vocab_.end()) ids.push_back(it->second);
   }
   if (ids.empty()) {
-    const int n = static_cast<int>(piece.size());
-    std::vector<int> sym(n), prev(n), next(n);
+    std::vector<int> sym;
+    initial_symbols(piece, sym);
+    const int n = static_cast<int>(sym.size());
+    std::vector<int> prev(n), next(n);
     for (int k = 0; k < n; ++k) {
-      sym[k] = byte_ids_[static_cast<unsigned char>(piece[k])];
       prev[k] = k - 1;
       next[k] = k + 1 < n ? k + 1 : -1;
     }
@@ -460,13 +576,14 @@ void Tokenizer::walk(std::string_view raw, OnAdded&& on_added, OnPiece&& on_piec
       on_added(seg.added_id);
       continue;
     }
-    const std::string norm = nfc_ ? nfc_normalize(seg.text) : std::string(seg.text);
+    const bool at_input_start = seg.text.data() == text.data();
+    const std::string norm = normalize(seg.text);
     for (const Segment& sub : split_added(norm, /*normalized_pass=*/true)) {
       if (sub.added_id >= 0) {
         on_added(sub.added_id);
         continue;
       }
-      pretokenize(sub.text, pieces);
+      pretokenize(sub.text, at_input_start && sub.text.data() == norm.data(), pieces);
       for (const std::string& p : pieces)
         if (!p.empty()) on_piece(p);
     }
@@ -499,6 +616,20 @@ std::vector<std::string> Tokenizer::tokenize(std::string_view text) const {
 // ---- decoding and lookups ------------------------------------------------------------------------
 
 std::string Tokenizer::decode(const std::vector<int>& ids) const {
+  if (!byte_level_) {
+    std::vector<std::string> tokens;
+    for (int id : ids) {
+      auto a = added_by_id_.find(id);
+      if (a != added_by_id_.end()) {
+        tokens.push_back(added_[a->second].content);
+        continue;
+      }
+      if (id < 0 || static_cast<size_t>(id) >= has_vocab_id_.size() || !has_vocab_id_[id])
+        throw Error("tokenizer: decode: token id " + std::to_string(id) + " is not in the vocabulary");
+      tokens.push_back(id_to_token_[id]);
+    }
+    return metaspace_decoder_->decode(std::move(tokens));
+  }
   std::string out, bytes;
   for (int id : ids) {
     auto a = added_by_id_.find(id);
@@ -583,8 +714,9 @@ std::string Tokenizer::to_json_text() const {
   // The model section is assembled as text: ordered_json looks keys up linearly, which is
   // quadratic for a 150k-entry vocabulary.
   std::string model = "{\n  \"type\": \"BPE\",\n  \"dropout\": null,\n  \"unk_token\": " + unk_token_.dump() +
-                      ",\n  \"continuing_subword_prefix\": \"\",\n  \"end_of_word_suffix\": \"\",\n  \"fuse_unk\": false,\n"
-                      "  \"byte_fallback\": false,\n" +
+                      ",\n  \"continuing_subword_prefix\": \"\",\n  \"end_of_word_suffix\": \"\",\n  \"fuse_unk\": " +
+                      std::string(fuse_unk_ ? "true" : "false") + ",\n  \"byte_fallback\": " +
+                      std::string(byte_fallback_ ? "true" : "false") + ",\n" +
                       // Only when set: older tokenizers versions do not know the field (Qwen2.5's file omits it).
                       std::string(ignore_merges_ ? "  \"ignore_merges\": true,\n" : "") + "  \"vocab\": {";
   bool first = true;

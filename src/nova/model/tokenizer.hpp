@@ -1,8 +1,13 @@
 #pragma once
-// Byte-level BPE tokenizer read from a Hugging Face tokenizer.json (GPT-2 / Qwen2 family), giving
-// the same ids as the reference `tokenizers` library: added/special tokens (e.g. "<box>") are
-// split out first, the rest is NFC-normalised, pre-tokenized by the configured regex (Qwen2's,
-// via PCRE2 with Unicode classes), mapped to byte-level characters and merged by BPE rank.
+// BPE tokenizer read from a Hugging Face tokenizer.json, giving the same ids as the reference
+// `tokenizers` library, in one of two kinds:
+//  - byte-level BPE (GPT-2 / Qwen2 / Llama-3): added/special tokens (e.g. "<box>") are split out
+//    first, the rest is NFC-normalised, pre-tokenized by the configured regex (via PCRE2 with
+//    Unicode classes), mapped to byte-level characters and merged by BPE rank;
+//  - SentencePiece-style BPE (Llama-2 / Phi-3, tokenizer_metaspace.hpp): after the added tokens,
+//    spaces become "▁" (a Prepend + Replace normaliser, or a Metaspace pre-tokenizer), BPE starts
+//    from one symbol per character and a character outside the vocabulary falls back to its
+//    "<0xNN>" byte tokens; decoding follows the file's decoder chain.
 // Encoding caches the BPE result per pre-token, so repeated prompt words cost a hash lookup.
 #include <cstdint>
 #include <memory>
@@ -14,6 +19,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "nova/model/tokenizer_metaspace.hpp"
 
 namespace nova {
 
@@ -34,9 +41,11 @@ struct AddedToken {
 
 class Tokenizer {
  public:
-  // Reads an HF tokenizer.json (model type BPE, ByteLevel pre-tokenizer/decoder, optional NFC
-  // normaliser, optional Split regex). Merges may be "a b" strings or ["a", "b"] pairs. Every
-  // missing or wrong-typed field is a one-line nova::Error naming the file and the field.
+  // Reads an HF tokenizer.json (model type BPE; byte-level: ByteLevel pre-tokenizer/decoder,
+  // optional NFC normaliser, optional Split regex; SentencePiece-style: Prepend / Replace
+  // normalisers or a Metaspace pre-tokenizer, byte_fallback, a Replace / ByteFallback / Fuse /
+  // Strip or Metaspace decoder). Merges may be "a b" strings or ["a", "b"] pairs. Every missing,
+  // wrong-typed or unsupported field is a one-line nova::Error naming the file and the field.
   static Tokenizer from_file(const std::string& tokenizer_json_path);
   static Tokenizer from_json_text(std::string_view json_text, const std::string& where);
   static Tokenizer from_json(const nlohmann::json& root, const std::string& where);
@@ -53,10 +62,11 @@ class Tokenizer {
   // The pre-tokens (raw UTF-8 pieces that BPE merges within) of the text between added tokens,
   // after repair and normalisation — what a BPE trainer counts.
   std::vector<std::string> pre_tokenize(std::string_view text) const;
-  // The token strings of encode(text) (byte-level form, e.g. "ĠYes"), for inspection.
+  // The token strings of encode(text) (vocabulary form, e.g. "ĠYes" or "▁Yes"), for inspection.
   std::vector<std::string> tokenize(std::string_view text) const;
   // Text of the ids: byte-level tokens back to bytes (ill-formed UTF-8 becomes U+FFFD, like HF),
-  // added tokens as their content. Throws nova::Error for ids outside the vocabulary.
+  // added tokens as their content; SentencePiece-style ones through the file's decoder chain.
+  // Throws nova::Error for ids outside the vocabulary.
   std::string decode(const std::vector<int>& ids) const;
 
   std::optional<int> token_id(std::string_view token) const;  // exact vocab/added-token lookup, e.g. "<box>", "ĠYes"
@@ -65,6 +75,7 @@ class Tokenizer {
   void add_special_token(const std::string& content);         // appends an id when absent
   const std::vector<AddedToken>& added_tokens() const { return added_; }
   size_t num_merges() const { return merges_.size(); }
+  bool byte_level() const { return byte_level_; }  // false: SentencePiece-style
 
   void save(const std::string& path) const;  // HF-compatible tokenizer.json (atomic)
   std::string to_json_text() const;          // what save() writes
@@ -78,9 +89,14 @@ class Tokenizer {
  private:
   Tokenizer();
   struct PreStep {
-    enum class Kind { Split, ByteLevel } kind;
+    enum class Kind { Split, ByteLevel, Metaspace } kind;
     std::shared_ptr<const PretokenizerRegex> regex;  // Split pattern, or GPT-2's for ByteLevel with use_regex
     bool add_prefix_space = false;
+    std::shared_ptr<const MetaspaceStep> metaspace;  // Metaspace
+  };
+  struct NormStep {  // one normaliser, in file order
+    enum class Kind { NFC, Prepend, Replace } kind;
+    std::string text, replacement;  // Prepend: text; Replace: text → replacement
   };
   struct Segment {
     std::string_view text;
@@ -91,6 +107,7 @@ class Tokenizer {
   // Parts of from_json, in file order (each validates its own fields).
   void read_model_options(const nlohmann::json& model, const std::string& where);
   void read_vocab(const nlohmann::json& model, const std::string& where);
+  void read_sentencepiece_symbols(const std::string& where);
   void read_merges(const nlohmann::json& model, const std::string& where);
   void read_added_tokens(const nlohmann::json& list, const std::string& where);
   void read_normalizer(const nlohmann::json& root, const std::string& where);
@@ -98,7 +115,9 @@ class Tokenizer {
   void read_decoder(const nlohmann::json& root, const std::string& where);
   void index_added_tokens();
   std::vector<Segment> split_added(std::string_view text, bool normalized_pass) const;
-  void pretokenize(std::string_view text, std::vector<std::string>& pieces) const;
+  std::string normalize(std::string_view text) const;
+  void pretokenize(std::string_view text, bool at_input_start, std::vector<std::string>& pieces) const;
+  void initial_symbols(const std::string& piece, std::vector<int>& sym) const;
   void bpe_word(const std::string& piece, std::vector<int>& out) const;
   void encode_into(std::string_view text, std::vector<int>& out) const;
   template <class OnAdded, class OnPiece>
@@ -110,12 +129,16 @@ class Tokenizer {
   std::vector<char> has_vocab_id_;
   std::vector<std::pair<int, int>> merges_;     // rank -> (left id, right id)
   std::unordered_map<uint64_t, std::pair<int, int>> merge_rank_;  // (left << 32 | right) -> (rank, merged id)
-  int byte_ids_[256] = {};
+  int byte_ids_[256] = {};  // byte-level: each byte's token; SentencePiece-style: its "<0xNN>" token
+  bool byte_level_ = true;
+  bool byte_fallback_ = false, fuse_unk_ = false;  // SentencePiece-style only
+  int unk_id_ = -1;
   bool ignore_merges_ = false;
   nlohmann::json unk_token_;  // kept for save()
   // pipeline
-  bool nfc_ = false;
+  std::vector<NormStep> norm_steps_;
   std::vector<PreStep> pre_steps_;
+  std::shared_ptr<const MetaspaceDecoder> metaspace_decoder_;  // SentencePiece-style
   nlohmann::json normalizer_json_, pre_tokenizer_json_, post_processor_json_, decoder_json_;  // written back by save()
   // added tokens
   std::vector<AddedToken> added_;
