@@ -19,7 +19,7 @@ TEST(BatchPlan, GroupsPairsByHistoryKeepingTheirOrder) {
   EXPECT_FALSE(plan.has_pairs(3));
 }
 
-TEST(BatchPlan, RowsHoldAtMostKCandidatesAndTheirTokenCount) {
+TEST(BatchPlan, RowsHoldAtMostKCandidatesAndTheirSectionLengths) {
   // History 0: 5 pairs → rows of 2, 2, 1 with K = 2; history 1: no pairs → no row.
   const std::vector<PairRef> pairs = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {2, 5}};
   BatchPlan plan;
@@ -28,18 +28,42 @@ TEST(BatchPlan, RowsHoldAtMostKCandidatesAndTheirTokenCount) {
   plan_rows(hist, cand, 2, plan);
   ASSERT_EQ(plan.rows.size(), 4u);
   EXPECT_EQ(plan.rows[0].count, 2);
-  EXPECT_EQ(plan.rows[0].length, 10 + 3 + 4);
-  EXPECT_EQ(plan.rows[1].length, 10 + 5 + 6);
+  EXPECT_EQ(plan.rows[0].history_length, 10);
+  EXPECT_EQ(plan.rows[0].block_length, 4);  // its longest candidate section
+  EXPECT_EQ(plan.rows[1].block_length, 6);
   EXPECT_EQ(plan.rows[2].count, 1);
-  EXPECT_EQ(plan.rows[2].length, 10 + 7);
+  EXPECT_EQ(plan.rows[2].block_length, 7);
   EXPECT_EQ(plan.rows[3].history, 2);
-  EXPECT_EQ(plan.rows[3].length, 7 + 8);
+  EXPECT_EQ(plan.rows[3].history_length, 7);
+  EXPECT_EQ(plan.rows[3].block_length, 8);
+}
+
+TEST(BatchPlan, AForwardsLayoutIsItsRowsLongestHistoryMostCandidatesAndLongestSection) {
+  // Rows (history tokens, candidates, longest section): (10, 2, 4), (10, 2, 6), (10, 1, 7), (7, 1, 8).
+  const std::vector<PairRef> pairs = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {2, 5}};
+  BatchPlan plan;
+  group_pairs_by_history(pairs, 3, plan);
+  plan_rows(std::vector<int>{10, 99, 7}, std::vector<int>{3, 4, 5, 6, 7, 8}, 2, plan);
+  plan_forwards(1000, plan);
+  ASSERT_EQ(plan.forwards.size(), 1u);
+  const PlannedForward& f = plan.forwards[0];
+  EXPECT_EQ(f.history_pad, 10);
+  EXPECT_EQ(f.blocks, 2);
+  EXPECT_EQ(f.block_length, 8);
+  EXPECT_EQ(f.padded_length, 10 + 2 * 8);
+  // Budget 80: three rows at 24 tokens (72) fit, a fourth would make 4 × 26 > 80.
+  plan_forwards(80, plan);
+  ASSERT_EQ(plan.forwards.size(), 2u);
+  EXPECT_EQ(plan.forwards[0].rows, 3u);
+  EXPECT_EQ(plan.forwards[0].padded_length, 10 + 2 * 7);
+  EXPECT_EQ(plan.forwards[1].padded_length, 7 + 1 * 8);
 }
 
 TEST(BatchPlan, ForwardsCoverEveryRowOnceWithinTheBudget) {
   // Properties on random calls: every pair in exactly one row; rows in order, each in exactly one
   // forward; a forward's rows × padded length fits the budget unless it is a single row; its
-  // padded length is its longest row; and the next row would not have fitted (greedy).
+  // layout is its rows' longest history + most candidates × longest section; and the next row
+  // would not have fitted (greedy).
   std::mt19937 rng(7);
   for (int trial = 0; trial < 200; ++trial) {
     const int H = 1 + static_cast<int>(rng() % 12), n = static_cast<int>(rng() % 80);
@@ -67,13 +91,26 @@ TEST(BatchPlan, ForwardsCoverEveryRowOnceWithinTheBudget) {
     for (const PlannedForward& f : plan.forwards) {
       EXPECT_EQ(f.first_row, next);
       ASSERT_GE(f.rows, 1u);
-      std::int64_t longest = 0;
-      for (std::size_t r = f.first_row; r < f.first_row + f.rows; ++r) longest = std::max<std::int64_t>(longest, plan.rows[r].length);
-      EXPECT_EQ(f.padded_length, longest);
+      int hp = 0, most = 0, section = 0;
+      auto padded_with = [&](const PlannedRow& r) {
+        return std::int64_t(std::max(hp, r.history_length)) +
+               std::int64_t(std::max(most, r.count)) * std::max(section, r.block_length);
+      };
+      for (std::size_t r = f.first_row; r < f.first_row + f.rows; ++r) {
+        const PlannedRow& row = plan.rows[r];
+        EXPECT_LE(row.history_length + row.count * row.block_length, f.padded_length);
+        hp = std::max(hp, row.history_length);
+        most = std::max(most, row.count);
+        section = std::max(section, row.block_length);
+      }
+      EXPECT_EQ(f.history_pad, hp);
+      EXPECT_EQ(f.blocks, most);
+      EXPECT_EQ(f.block_length, section);
+      EXPECT_EQ(f.padded_length, hp + std::int64_t(most) * section);
       if (f.rows > 1) EXPECT_LE(static_cast<std::int64_t>(f.rows) * f.padded_length, budget);
       const std::size_t after = f.first_row + f.rows;
       if (after < plan.rows.size())
-        EXPECT_GT(static_cast<std::int64_t>(f.rows + 1) * std::max<std::int64_t>(longest, plan.rows[after].length), budget);
+        EXPECT_GT(static_cast<std::int64_t>(f.rows + 1) * padded_with(plan.rows[after]), budget);
       next = after;
     }
     EXPECT_EQ(next, plan.rows.size());

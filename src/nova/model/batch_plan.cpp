@@ -23,28 +23,43 @@ void plan_rows(std::span<const int> history_tokens, std::span<const int> pair_to
       r.history = static_cast<int>(h);
       r.first = b;
       r.count = std::min(max_candidates_per_row, plan.group_begin[h + 1] - b);
-      r.length = history_tokens[h];
-      for (int k = 0; k < r.count; ++k) r.length += pair_tokens[plan.order[b + k]];
+      r.history_length = history_tokens[h];
+      for (int k = 0; k < r.count; ++k) r.block_length = std::max(r.block_length, pair_tokens[plan.order[b + k]]);
       plan.rows.push_back(r);
     }
   }
 }
+
+namespace {
+
+// Grows f's layout to hold row r too.
+void widen(PlannedForward& f, const PlannedRow& r) {
+  f.history_pad = std::max<std::int64_t>(f.history_pad, r.history_length);
+  f.blocks = std::max<std::int64_t>(f.blocks, r.count);
+  f.block_length = std::max<std::int64_t>(f.block_length, r.block_length);
+  f.padded_length = f.history_pad + f.blocks * f.block_length;
+}
+
+}  // namespace
 
 void plan_forwards(std::int64_t max_tokens_per_forward, BatchPlan& plan) {
   plan.forwards.clear();
   std::size_t r0 = 0;
   while (r0 < plan.rows.size()) {
     // Greedy: as many rows as fit the token budget at the padded length.
-    std::int64_t padded = plan.rows[r0].length;
-    std::size_t r1 = r0 + 1;
-    while (r1 < plan.rows.size()) {
-      const std::int64_t longer = std::max<std::int64_t>(padded, plan.rows[r1].length);
-      if (static_cast<std::int64_t>(r1 - r0 + 1) * longer > max_tokens_per_forward) break;
-      padded = longer;
-      ++r1;
+    PlannedForward f;
+    f.first_row = r0;
+    f.rows = 1;
+    widen(f, plan.rows[r0]);
+    while (r0 + f.rows < plan.rows.size()) {
+      PlannedForward wider = f;
+      widen(wider, plan.rows[r0 + f.rows]);
+      ++wider.rows;
+      if (static_cast<std::int64_t>(wider.rows) * wider.padded_length > max_tokens_per_forward) break;
+      f = wider;
     }
-    plan.forwards.push_back({r0, r1 - r0, padded});
-    r0 = r1;
+    plan.forwards.push_back(f);
+    r0 += f.rows;
   }
 }
 

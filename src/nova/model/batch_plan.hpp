@@ -3,9 +3,12 @@
 // in lm_pair_engine.cpp only fills and runs what this says):
 //   1. pairs grouped by track history (stable: a track's candidates keep their order);
 //   2. rows: one history followed by up to max_candidates_per_row of its candidates, each
-//      candidate block attending to the header, the history and itself (length in tokens);
-//   3. forwards: runs of consecutive rows batched while rows × padded length (the longest row)
-//      fits max_tokens_per_forward; a row longer than the budget goes alone.
+//      candidate block attending to the header, the history and itself;
+//   3. forwards: runs of consecutive rows batched while rows × padded length fits
+//      max_tokens_per_forward; a row longer than the budget goes alone. Every row of a forward has
+//      the same block layout (block_attention.hpp): its history padded to the forward's longest,
+//      then `blocks` candidate slots of `block_length` tokens (its longest candidate section), so
+//      padded length = history_pad + blocks · block_length.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -22,12 +25,16 @@ struct PairRef {
 struct PlannedRow {
   int history = 0;           // index into the call's histories
   int first = 0, count = 0;  // its candidates: BatchPlan::order[first, first + count)
-  int length = 0;            // tokens: the history's plus its candidates'
+  int history_length = 0;    // tokens of its history section
+  int block_length = 0;      // tokens of its longest candidate section
 };
 
 struct PlannedForward {
   std::size_t first_row = 0, rows = 0;  // BatchPlan::rows[first_row, first_row + rows)
-  std::int64_t padded_length = 0;       // tokens per row in this forward (the longest row)
+  std::int64_t history_pad = 0;         // tokens: the longest history of its rows
+  std::int64_t blocks = 0;              // candidate slots per row: the most candidates of a row
+  std::int64_t block_length = 0;        // tokens per slot: the longest candidate section of its rows
+  std::int64_t padded_length = 0;       // tokens per row: history_pad + blocks · block_length
 };
 
 struct BatchPlan {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "nova/core/error.hpp"
 
@@ -114,89 +115,109 @@ void PairScoringSession::tokenize_sections(std::span<const std::span<const Detec
   }
 }
 
-// One forward of B rows × R tokens after the nh header tokens: each row's history attends
-// causally to the header and itself, each candidate block to the header, the history and itself;
-// padding sees the header only.
+// One forward of B rows in the block layout (block_attention.hpp) after the nh header tokens:
+// row b is its history (Hp slots) then K candidate slots of C tokens. Each history token attends
+// causally to the header and the history, each candidate to the header, its history and its own
+// slot causally; padding sees the header only (so no softmax row is empty). A candidate's
+// positions continue right after its history's, as in its whole prompt.
 void PairScoringSession::fill_forward(const PlannedForward& f, std::span<const std::span<const Detection>> histories,
                                       std::span<const Detection> candidates, std::span<const PairRef> pairs) {
   const bool box_mode = opt_.prompt.geometry == GeometryMode::BoxToken;
   const int64_t nh = static_cast<int64_t>(header_ids_.size());
-  const int64_t B = static_cast<int64_t>(f.rows), R = f.padded_length, S = nh + R;
+  const int64_t B = static_cast<int64_t>(f.rows), Hp = f.history_pad, K = f.blocks, C = f.block_length;
+  const int64_t R = f.padded_length, N = nh + Hp;
+  const float inf = std::numeric_limits<float>::infinity();
   ids_.assign(B * R, 0);
-  pos_.assign(B * R, 0);
-  mask_.assign(B * R * S, 0);
+  pos_.assign(B * R, nh);
+  hist_bias_.assign(B * Hp * N, -inf);
+  ctx_bias_.assign(B * K * C * N, -inf);
+  slot_bias_.assign(B * K * C * C, -inf);
   slot_idx_.clear();
   feats_.clear();
   last_idx_.clear();
   out_pair_.clear();
-  auto allow = [&](int64_t b, int64_t i, int64_t from, int64_t to) {  // columns [from, to) of query (b, i)
-    std::memset(&mask_[(b * R + i) * S + from], 1, static_cast<size_t>(to - from));
+  auto allow = [](std::vector<float>& bias, int64_t row, int64_t width, int64_t to) {  // columns [0, to) of a query
+    std::fill_n(&bias[row * width], to, 0.0f);
   };
   for (int64_t b = 0; b < B; ++b) {
     const PlannedRow& row = plan.rows[f.first_row + b];
     const auto& hid = hist_ids_[row.history];
     const int64_t hl = static_cast<int64_t>(hid.size());
-    for (int64_t i = 0; i < hl; ++i) {
-      ids_[b * R + i] = hid[i];
-      pos_[b * R + i] = nh + i;
-      allow(b, i, 0, nh + i + 1);  // header + history up to itself
+    for (int64_t i = 0; i < Hp; ++i) {
+      if (i < hl) {
+        ids_[b * R + i] = hid[i];
+        pos_[b * R + i] = nh + i;
+      }
+      allow(hist_bias_, b * Hp + i, N, i < hl ? nh + i + 1 : nh);  // header + history up to itself
     }
     size_t used = 0;
     const auto& hf = hist_feats_[row.history];
     add_slots(hid, b * R, hf.data(), hf.size(), used);
     if (used != hf.size()) throw Error("history prompt has fewer <box> tokens than boxes");
-    int64_t o = hl;
-    for (int k = 0; k < row.count; ++k) {
+    for (int64_t k = 0; k < K; ++k) {
+      const int64_t slot = b * R + Hp + k * C, q0 = (b * K + k) * C;  // first token / first query row
+      if (k >= row.count) {
+        for (int64_t j = 0; j < C; ++j) allow(ctx_bias_, q0 + j, N, nh);
+        continue;
+      }
       const int pair = plan.order[row.first + k];
       const auto& cid = *cand_ids_[pair];
       const int64_t cl = static_cast<int64_t>(cid.size());
-      for (int64_t j = 0; j < cl; ++j) {
-        ids_[b * R + o + j] = cid[j];
-        pos_[b * R + o + j] = nh + hl + j;        // continues right after the history
-        allow(b, o + j, 0, nh + hl);              // header + the track's history
-        allow(b, o + j, nh + o, nh + o + j + 1);  // its own block, causally
+      for (int64_t j = 0; j < C; ++j) {
+        if (j < cl) {
+          ids_[slot + j] = cid[j];
+          pos_[slot + j] = nh + hl + j;
+          allow(slot_bias_, q0 + j, C, j + 1);  // its own slot, causally
+        }
+        allow(ctx_bias_, q0 + j, N, j < cl ? nh + hl : nh);  // header + the track's history
       }
       if (box_mode) {
         const auto feat = box_features(candidates[pairs[pair].candidate], opt_.prompt.frame,
                                        geometry_anchor(histories[pairs[pair].history], opt_.prompt));
         size_t u = 0;
-        add_slots(cid, b * R + o, &feat, 1, u);
+        add_slots(cid, slot, &feat, 1, u);
         if (u != 1) throw Error("candidate prompt must hold exactly one <box> token");
       }
-      last_idx_.push_back(b * R + o + cl - 1);
+      last_idx_.push_back(slot + cl - 1);
       out_pair_.push_back(pair);
-      o += cl;
     }
-    for (int64_t i = o; i < R; ++i) allow(b, i, 0, nh);  // padding: sees the header only (no NaN)
   }
 }
 
 void PairScoringSession::run_forward(const PlannedForward& f, std::vector<float>& p) {
   const auto& cfg = m_.lm->config;
   const int64_t nh = static_cast<int64_t>(header_ids_.size());
-  const int64_t B = static_cast<int64_t>(f.rows), R = f.padded_length, S = nh + R;
+  const int64_t B = static_cast<int64_t>(f.rows), R = f.padded_length, N = nh + f.history_pad;
+  const int64_t K = f.blocks, C = f.block_length;
   auto dec = decoder();
   auto ids_t = torch::from_blob(ids_.data(), {B, R}, torch::kInt64);
   auto pos_t = torch::from_blob(pos_.data(), {B, R}, torch::kInt64);
-  auto mask_t = torch::from_blob(mask_.data(), {B, R, S}, torch::kBool);
+  BlockLayout layout;
+  layout.history = f.history_pad;
+  layout.blocks = K;
+  layout.block = C;
+  layout.history_bias = torch::from_blob(hist_bias_.data(), {B, f.history_pad, N}, torch::kFloat32);
+  layout.context_bias = torch::from_blob(ctx_bias_.data(), {B, K, C, N}, torch::kFloat32);
+  layout.slot_bias = torch::from_blob(slot_bias_.data(), {B, K, C, C}, torch::kFloat32);
   auto e = embed_with_boxes(ids_t, B, R);
   KVCache past;  // the header's KV, broadcast over the B rows (no copy)
   for (size_t l = 0; l < header_kv_.key.size(); ++l) {
     past.key.push_back(header_kv_.key[l].expand({B, -1, -1, -1}));
     past.value.push_back(header_kv_.value[l].expand({B, -1, -1, -1}));
   }
-  auto hidden = dec->model->forward(e, pos_t, mask_t, &past, nullptr);  // [B, R, d]
+  auto hidden = dec->model->forward_blocks(e, pos_t, layout, past);  // [B, R, d]
   const int64_t np = static_cast<int64_t>(last_idx_.size());
   auto last = torch::from_blob(last_idx_.data(), {np}, torch::kInt64);
-  auto h_last = hidden.view({B * R, cfg.hidden_size}).index_select(0, last);  // [np, d]
-  auto two = dec->logits_for(h_last, no_yes_).to(torch::kFloat32);          // [np, 2]: only " No", " Yes"
+  auto h_last = hidden.reshape({B * R, cfg.hidden_size}).index_select(0, last);  // [np, d]
+  auto two = dec->logits_for(h_last, no_yes_).to(torch::kFloat32);             // [np, 2]: only " No", " Yes"
   auto py = torch::softmax(two, 1).select(1, 1).contiguous();
   const float* pp = py.data_ptr<float>();
   for (int64_t k = 0; k < np; ++k) p[out_pair_[k]] = checked(pp[k]);
   counters.forwards += 1;
   counters.tokens += B * R;
-  counters.flops += B * R * linear_flops_ + attention_flops(B * R, S) + np * 4.0 * cfg.hidden_size +
-                    slot_idx_.size() * geo_flops_;
+  // Attention as computed: history queries × context keys, candidate queries × (context + slot).
+  counters.flops += B * R * linear_flops_ + attention_flops(B * f.history_pad, N) +
+                    attention_flops(B * K * C, N + C) + np * 4.0 * cfg.hidden_size + slot_idx_.size() * geo_flops_;
 }
 
 float PairScoringSession::run_single_prompt(const std::vector<int>& toks,

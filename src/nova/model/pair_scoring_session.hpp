@@ -44,7 +44,7 @@ class PairScoringSession {
   const std::vector<int>& pair_tokens() const { return pair_tokens_; }
   // Encodes the header into its KV cache if the dtype changed since (or never done).
   void ensure_header();
-  // Fills ids / positions / block mask / `<box>` slots of one planned forward.
+  // Fills ids / positions / block-layout masks / `<box>` slots of one planned forward.
   void fill_forward(const PlannedForward& f, std::span<const std::span<const Detection>> histories,
                     std::span<const Detection> candidates, std::span<const PairRef> pairs);
   // Runs it on the cached header KV; writes p_yes of its pairs into p (indexed by pair).
@@ -88,7 +88,7 @@ class PairScoringSession {
   std::vector<std::vector<int>> cand_text_ids_;  // text-geometry mode: per pair
   std::vector<int> hist_tokens_, pair_tokens_;
   std::vector<int64_t> ids_, pos_, slot_idx_, last_idx_;
-  std::vector<uint8_t> mask_;
+  std::vector<float> hist_bias_, ctx_bias_, slot_bias_;  // the forward's BlockLayout masks
   std::vector<float> feats_;
   std::vector<int> out_pair_;
 };

@@ -66,7 +66,8 @@ Qwen2AttentionImpl::Qwen2AttentionImpl(const Qwen2Config& c)
 
 torch::Tensor Qwen2AttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& cos, const torch::Tensor& sin,
                                           const torch::Tensor& mask, const torch::Tensor& past_k,
-                                          const torch::Tensor& past_v, torch::Tensor* k_out, torch::Tensor* v_out) {
+                                          const torch::Tensor& past_v, torch::Tensor* k_out, torch::Tensor* v_out,
+                                          const BlockLayout* blocks) {
   const int64_t B = x.size(0), T = x.size(1);
   auto q = q_proj->forward(x).view({B, T, heads, head_dim}).transpose(1, 2);     // [B, H, T, hd]
   auto k = k_proj->forward(x).view({B, T, kv_heads, head_dim}).transpose(1, 2);  // [B, kvH, T, hd]
@@ -75,6 +76,11 @@ torch::Tensor Qwen2AttentionImpl::forward(const torch::Tensor& x, const torch::T
   auto c = cos.to(q.scalar_type()), s = sin.to(q.scalar_type());
   q = q * c + rotate_half(q) * s;
   k = k * c + rotate_half(k) * s;
+  if (blocks) {
+    NOVA_ASSERT(past_k.defined() && !k_out && !v_out);
+    auto out = block_attention(q, k, v, past_k, past_v, *blocks);  // [B, H, T, hd]
+    return o_proj->forward(out.transpose(1, 2).reshape({B, T, heads * head_dim}));
+  }
   if (past_k.defined()) {
     k = torch::cat({past_k.to(k.scalar_type()), k}, 2);
     v = torch::cat({past_v.to(v.scalar_type()), v}, 2);
@@ -116,8 +122,8 @@ Qwen2DecoderLayerImpl::Qwen2DecoderLayerImpl(const Qwen2Config& c) {
 torch::Tensor Qwen2DecoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& cos,
                                              const torch::Tensor& sin, const torch::Tensor& mask,
                                              const torch::Tensor& past_k, const torch::Tensor& past_v,
-                                             torch::Tensor* k_out, torch::Tensor* v_out) {
-  auto h = x + self_attn->forward(input_layernorm->forward(x), cos, sin, mask, past_k, past_v, k_out, v_out);
+                                             torch::Tensor* k_out, torch::Tensor* v_out, const BlockLayout* blocks) {
+  auto h = x + self_attn->forward(input_layernorm->forward(x), cos, sin, mask, past_k, past_v, k_out, v_out, blocks);
   return h + mlp->forward(post_attention_layernorm->forward(h));
 }
 
@@ -150,6 +156,16 @@ torch::Tensor Qwen2ModelImpl::forward(const torch::Tensor& inputs_embeds, const 
     h = layer_list[l]->forward(h, cos, sin, mask, pk, pv, present ? &present->key[l] : nullptr,
                                present ? &present->value[l] : nullptr);
   }
+  return norm->forward(h);
+}
+
+torch::Tensor Qwen2ModelImpl::forward_blocks(const torch::Tensor& inputs_embeds, const torch::Tensor& position_ids,
+                                             const BlockLayout& blocks, const KVCache& past) {
+  NOVA_ASSERT(inputs_embeds.size(1) == blocks.row_length() && past.key.size() == layer_list.size());
+  auto [cos, sin] = rotary_cos_sin(position_ids, config.head_dim, config.rope_theta, config.rope_scaling);
+  torch::Tensor h = inputs_embeds;
+  for (size_t l = 0; l < layer_list.size(); ++l)
+    h = layer_list[l]->forward(h, cos, sin, {}, past.key[l], past.value[l], nullptr, nullptr, &blocks);
   return norm->forward(h);
 }
 

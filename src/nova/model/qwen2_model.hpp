@@ -12,6 +12,7 @@
 
 #include <torch/torch.h>
 
+#include "nova/model/block_attention.hpp"
 #include "nova/model/hf_config.hpp"
 #include "nova/model/lora_linear.hpp"
 #include "nova/model/rotary_embedding.hpp"  // rotary_cos_sin
@@ -42,9 +43,11 @@ class Qwen2AttentionImpl : public torch::nn::Module {
   // x [B, T, d]; cos/sin [B, 1, T, hd]; mask [B, T, S] bool (true = may attend) with S = past + T.
   // past_k/past_v [B, kvH, P, hd] or undefined. Returns the output [B, T, d]; writes the
   // layer's full keys/values [B, kvH, S, hd] to *k_out/*v_out when given.
+  // With `blocks` the mask is that block layout's instead (block_attention.hpp; `mask` unused,
+  // past required, no k_out/v_out).
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cos, const torch::Tensor& sin,
                         const torch::Tensor& mask, const torch::Tensor& past_k, const torch::Tensor& past_v,
-                        torch::Tensor* k_out, torch::Tensor* v_out);
+                        torch::Tensor* k_out, torch::Tensor* v_out, const BlockLayout* blocks = nullptr);
   LoraLinear q_proj{nullptr}, k_proj{nullptr}, v_proj{nullptr}, o_proj{nullptr};
   int64_t heads, kv_heads, head_dim;
 };
@@ -63,7 +66,7 @@ class Qwen2DecoderLayerImpl : public torch::nn::Module {
   explicit Qwen2DecoderLayerImpl(const Qwen2Config& c);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cos, const torch::Tensor& sin,
                         const torch::Tensor& mask, const torch::Tensor& past_k, const torch::Tensor& past_v,
-                        torch::Tensor* k_out, torch::Tensor* v_out);
+                        torch::Tensor* k_out, torch::Tensor* v_out, const BlockLayout* blocks = nullptr);
   Qwen2Attention self_attn{nullptr};
   Qwen2MLP mlp{nullptr};
   Qwen2RMSNorm input_layernorm{nullptr}, post_attention_layernorm{nullptr};
@@ -78,6 +81,10 @@ class Qwen2ModelImpl : public torch::nn::Module {
   // past + these tokens when given.
   torch::Tensor forward(const torch::Tensor& inputs_embeds, const torch::Tensor& position_ids,
                         const torch::Tensor& mask, const KVCache* past = nullptr, KVCache* present = nullptr);
+  // The same after the cached prefix `past`, rows laid out as `blocks` says (the LM fast path):
+  // inputs_embeds [B, R, d] with R = blocks.row_length().
+  torch::Tensor forward_blocks(const torch::Tensor& inputs_embeds, const torch::Tensor& position_ids,
+                               const BlockLayout& blocks, const KVCache& past);
   torch::nn::Embedding embed_tokens{nullptr};
   torch::nn::ModuleList layers{nullptr};
   Qwen2RMSNorm norm{nullptr};
