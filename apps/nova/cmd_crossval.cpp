@@ -15,12 +15,10 @@
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "quiet_stdout.hpp"
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -42,37 +40,12 @@ std::string join(const std::vector<std::string>& v, const char* sep = ",") {
   return s;
 }
 
-// Sends stdout to /dev/null while alive (the protocol commands print their full tables; crossval
-// prints one side-by-side table of its own).
-class QuietStdout {
- public:
-  QuietStdout() {
-    std::fflush(stdout);
-    saved_ = dup(1);
-    const int null_fd = open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null_fd >= 0) dup2(null_fd, 1);
-    if (null_fd >= 0) close(null_fd);
-  }
-  ~QuietStdout() {
-    std::fflush(stdout);
-    if (saved_ >= 0) {
-      dup2(saved_, 1);
-      close(saved_);
-    }
-  }
-  QuietStdout(const QuietStdout&) = delete;
-  QuietStdout& operator=(const QuietStdout&) = delete;
-
- private:
-  int saved_ = -1;
-};
-
 // Evaluates `results_dir` (as the dataset's format wrote it) against `data_dir`, restricted to
 // `sequences` when given; the report goes to `json_path`.
 void evaluate(const nova::DatasetPreset& preset, const std::string& format, const std::string& data_dir,
               const std::string& results_dir, const std::vector<std::string>* sequences,
               const std::string& json_path, const std::string& work_dir) {
-  QuietStdout quiet;
+  nova::cli::QuietStdout quiet;
   if (format == "kitti") {
     std::string gt = data_dir;
     if (sequences) {
