@@ -1,10 +1,12 @@
 // The fast batched scorer (shared header KV, one row per track with block-masked candidates,
 // positions continuing after the history) gives the same p_yes as one prompt per pair, to 1e-4 in
-// fp32, for the tiny shape and for a reduced-layer Qwen2.5-0.5B-width shape; bf16 scoring runs on
+// fp32, for the tiny shape and for a reduced-layer Qwen2.5-0.5B-width shape (and to 1e-5 for a
+// phi3-tiny model with a SentencePiece-style tokenizer); bf16 scoring runs on
 // a decoder whose weights are exactly a one-time cast of the fp32 ones, and stays close to fp32.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -15,6 +17,7 @@
 #include "nova/model/lm_pair_engine.hpp"
 #include "nova/model/tokenizer.hpp"
 #include "kitti_split_fixture.hpp"
+#include "metaspace_prompt_tokenizer.hpp"
 
 using namespace nova;
 using namespace nova::model;
@@ -121,6 +124,38 @@ TEST(FastPath, TextGeometryModeEqualsPerPair) {
   opt.prompt.geometry = GeometryMode::Text;
   LmPairEngine s(m, kitti_split(), opt);
   EXPECT_LE(compare(s, random_frame(13, 4, 5, 0.8)), 1e-4);
+}
+
+// A Phi-3-family model (phi3-tiny: LongRoPE, no biases) with a SentencePiece-style tokenizer
+// (Phi-3's Prepend + Replace normaliser): the sections after the header are encoded as its
+// continuation, so an empty history's "(none)" and text geometry's "Box:[" get no "▁" the whole
+// prompt lacks, and the fast path equals the per-pair path in both geometry modes.
+TEST(FastPath, Phi3WithAMetaspaceTokenizerEqualsPerPairInBothGeometryModes) {
+  auto tok = nova::testing::metaspace_prompt_tokenizer(kitti_split(), nova::testing::MetaspaceStyle::PrependNormalizer);
+  auto cfg = arch_config("phi3-tiny");
+  cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;
+  InitOptions init;
+  init.seed = 9;
+  init.init_std = 0.12;
+  init.norm_jitter = 0.1;
+  auto m = make_random_nova_lm(cfg, tok, init);
+  ASSERT_EQ(m->lm->config.model_type, "phi3");
+  ASSERT_FALSE(m->tokenizer->byte_level());
+  auto f = random_frame(17, 6, 5, 0.8);
+  f.tracks.front().clear();  // an empty history: "(none)" opens its section
+  for (auto geometry : {GeometryMode::BoxToken, GeometryMode::Text}) {
+    const char* mode = geometry == GeometryMode::Text ? "text geometry" : "box tokens";
+    ScorerOptions opt;
+    opt.threads = 2;
+    opt.prompt.geometry = geometry;
+    LmPairEngine s(m, kitti_split(), opt);
+    std::vector<float> p;
+    const double worst = compare(s, f, &p);
+    std::printf("phi3-tiny + metaspace tokenizer, %s: max |fast - per-pair| = %.2e over %zu pairs\n", mode, worst,
+                f.pairs.size());
+    EXPECT_LE(worst, 1e-5) << mode;
+    EXPECT_GT(spread(p), 1e-3) << mode << ": p_yes hardly varies, the comparison would prove little";
+  }
 }
 
 TEST(Bf16Decoder, WeightsAreOneTimeCastAndMadeOnce) {

@@ -49,7 +49,7 @@ void PairScoringSession::ensure_header() {
 const std::vector<int>& PairScoringSession::candidate_ids(const Detection& c) {
   for (const auto& e : cand_cache_)
     if (e.frame == c.frame && e.label == c.label) return e.ids;
-  cand_cache_.push_back({c.label, c.frame, m_.tokenizer->encode(candidate_section(c, split_, opt_.prompt))});
+  cand_cache_.push_back({c.label, c.frame, m_.tokenizer->encode_continuation(candidate_section(c, split_, opt_.prompt))});
   return cand_cache_.back().ids;
 }
 
@@ -78,7 +78,9 @@ void PairScoringSession::add_slots(const std::vector<int>& toks, int64_t base, c
 }
 
 // Box mode: a candidate section is tokenized once per (label, frame); the cache drops old frames
-// between calls.
+// between calls. The sections follow the header's (or the history's) closing "\n" inside one
+// text, so they are encoded as continuations: a SentencePiece-style tokenizer would otherwise
+// give a section opening with plain text ("(none)", "Box:[") a "▁" the whole prompt lacks.
 void PairScoringSession::tokenize_sections(std::span<const std::span<const Detection>> histories,
                                            std::span<const Detection> candidates, std::span<const PairRef> pairs) {
   const bool box_mode = opt_.prompt.geometry == GeometryMode::BoxToken;
@@ -91,7 +93,7 @@ void PairScoringSession::tokenize_sections(std::span<const std::span<const Detec
   hist_tokens_.assign(H, 0);
   for (size_t h = 0; h < H; ++h) {
     if (!plan.has_pairs(h)) continue;
-    hist_ids_[h] = m_.tokenizer->encode(history_section(histories[h], split_, opt_.prompt));
+    hist_ids_[h] = m_.tokenizer->encode_continuation(history_section(histories[h], split_, opt_.prompt));
     hist_tokens_[h] = static_cast<int>(hist_ids_[h].size());
     hist_feats_[h].clear();
     if (box_mode) {
@@ -108,7 +110,7 @@ void PairScoringSession::tokenize_sections(std::span<const std::span<const Detec
     if (box_mode) {
       cand_ids_[i] = &candidate_ids(c);
     } else {
-      cand_text_ids_[i] = m_.tokenizer->encode(candidate_section(c, split_, opt_.prompt));
+      cand_text_ids_[i] = m_.tokenizer->encode_continuation(candidate_section(c, split_, opt_.prompt));
       cand_ids_[i] = &cand_text_ids_[i];
     }
     pair_tokens_[i] = static_cast<int>(cand_ids_[i]->size());

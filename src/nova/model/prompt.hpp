@@ -12,9 +12,12 @@
 //
 // Lines joined by '\n', no trailing newline. The prompt is built from three pieces so the fast
 // scorer can share them: header (same for every pair) + history section (same for every
-// candidate of a track) + candidate section. Every piece boundary sits right before a line
-// start that is a `<box>` special token or a letter after '\n', so tokenizing the pieces one by
-// one gives the same ids as tokenizing the whole prompt (the fast-path equality test checks it).
+// candidate of a track) + candidate section. Every piece boundary sits right after a '\n', before
+// a line start (`<box>`, "(none)" or "Box:["). The fast path encodes the header with
+// Tokenizer::encode and the later pieces with encode_continuation (a piece opening with plain
+// text continues the text before it: no SentencePiece "▁" of its own); '\n' ends a pre-token in
+// the byte-level pipelines and is a byte-fallback token that no merge joins in the SentencePiece
+// ones, so the pieces' ids join to the whole prompt's (tests: TokenizerPromptPieces, FastPath).
 #include <array>
 #include <span>
 #include <string>

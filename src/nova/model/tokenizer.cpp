@@ -439,12 +439,14 @@ std::vector<Tokenizer::Segment> Tokenizer::split_added(std::string_view text, bo
   return out;
 }
 
-std::string Tokenizer::normalize(std::string_view text) const {
+// `continues_text`: the text is the tail of a longer text between added tokens, whose Prepend
+// was applied once at that text's start, before this part.
+std::string Tokenizer::normalize(std::string_view text, bool continues_text) const {
   std::string s(text);
   for (const NormStep& n : norm_steps_) {
     switch (n.kind) {
       case NormStep::Kind::NFC: s = nfc_normalize(s); break;
-      case NormStep::Kind::Prepend: if (!s.empty()) s = n.text + s; break;  // an empty text stays empty
+      case NormStep::Kind::Prepend: if (!s.empty() && !continues_text) s = n.text + s; break;  // an empty text stays empty
       case NormStep::Kind::Replace: s = replace_all(s, n.text, n.replacement); break;
     }
   }
@@ -452,17 +454,30 @@ std::string Tokenizer::normalize(std::string_view text) const {
 }
 
 // `at_input_start`: the text begins the whole input (no added token before it), for Metaspace's
-// prepend_scheme "first".
-void Tokenizer::pretokenize(std::string_view text, bool at_input_start, std::vector<std::string>& pieces) const {
+// prepend_scheme "first". `continues_text`: the text is the tail of a longer text between added
+// tokens, so a first step that prefixes its whole input ("▁", a space) must not prefix it; a
+// later step's pieces start at the earlier steps' cuts, prefixed alike in the longer text.
+void Tokenizer::pretokenize(std::string_view text, bool at_input_start, bool continues_text,
+                            std::vector<std::string>& pieces) const {
   pieces.clear();
   pieces.emplace_back(text);
   std::vector<std::string> next;
-  for (const PreStep& step : pre_steps_) {
+  for (size_t k = 0; k < pre_steps_.size(); ++k) {
+    const PreStep& step = pre_steps_[k];
+    const bool no_prefix = continues_text && k == 0;
     next.clear();
     for (const std::string& p : pieces) {
       if (step.kind == PreStep::Kind::Metaspace) {
-        for (auto& v : step.metaspace->apply(p, at_input_start)) next.push_back(std::move(v));
-      } else if (step.kind == PreStep::Kind::ByteLevel && step.add_prefix_space && (p.empty() || p[0] != ' ')) {
+        const MetaspaceStep* ms = step.metaspace.get();
+        MetaspaceStep unprefixed;
+        if (no_prefix && ms->prepend_scheme != "never") {
+          unprefixed = *ms;
+          unprefixed.prepend_scheme = "never";
+          ms = &unprefixed;
+        }
+        for (auto& v : ms->apply(p, at_input_start)) next.push_back(std::move(v));
+      } else if (step.kind == PreStep::Kind::ByteLevel && step.add_prefix_space && !no_prefix &&
+                 (p.empty() || p[0] != ' ')) {
         const std::string spaced = " " + p;
         if (step.regex) for (auto v : step.regex->split_isolated(spaced)) next.emplace_back(v);
         else next.push_back(spaced);
@@ -562,7 +577,7 @@ void Tokenizer::bpe_word(const std::string& piece, std::vector<int>& out) const 
 // The whole pipeline up to BPE: calls on_added(id) for each added token and on_piece(bytes) for
 // each pre-token, in text order.
 template <class OnAdded, class OnPiece>
-void Tokenizer::walk(std::string_view raw, OnAdded&& on_added, OnPiece&& on_piece) const {
+void Tokenizer::walk(std::string_view raw, bool continuation, OnAdded&& on_added, OnPiece&& on_piece) const {
   // Ill-formed UTF-8 would make the Unicode regex undefined: repair it first.
   std::string repaired;
   std::string_view text = raw;
@@ -576,34 +591,44 @@ void Tokenizer::walk(std::string_view raw, OnAdded&& on_added, OnPiece&& on_piec
       on_added(seg.added_id);
       continue;
     }
-    const bool at_input_start = seg.text.data() == text.data();
-    const std::string norm = normalize(seg.text);
+    // A continuation's leading plain text is inside the text the preceding part began.
+    const bool leading = seg.text.data() == text.data();
+    const bool continues = continuation && leading;
+    const std::string norm = normalize(seg.text, continues);
     for (const Segment& sub : split_added(norm, /*normalized_pass=*/true)) {
       if (sub.added_id >= 0) {
         on_added(sub.added_id);
         continue;
       }
-      pretokenize(sub.text, at_input_start && sub.text.data() == norm.data(), pieces);
+      const bool first_sub = sub.text.data() == norm.data();
+      pretokenize(sub.text, leading && !continuation && first_sub, continues && first_sub, pieces);
       for (const std::string& p : pieces)
         if (!p.empty()) on_piece(p);
     }
   }
 }
 
-void Tokenizer::encode_into(std::string_view text, std::vector<int>& out) const {
-  walk(text, [&](int id) { out.push_back(id); }, [&](const std::string& p) { bpe_word(p, out); });
+void Tokenizer::encode_into(std::string_view text, bool continuation, std::vector<int>& out) const {
+  walk(text, continuation, [&](int id) { out.push_back(id); }, [&](const std::string& p) { bpe_word(p, out); });
 }
 
 std::vector<std::string> Tokenizer::pre_tokenize(std::string_view text) const {
   std::vector<std::string> out;
-  walk(text, [](int) {}, [&](const std::string& p) { out.push_back(p); });
+  walk(text, false, [](int) {}, [&](const std::string& p) { out.push_back(p); });
   return out;
 }
 
 std::vector<int> Tokenizer::encode(std::string_view text) const {
   std::vector<int> out;
   out.reserve(text.size() / 3 + 4);
-  encode_into(text, out);
+  encode_into(text, false, out);
+  return out;
+}
+
+std::vector<int> Tokenizer::encode_continuation(std::string_view text) const {
+  std::vector<int> out;
+  out.reserve(text.size() / 3 + 4);
+  encode_into(text, true, out);
   return out;
 }
 

@@ -59,6 +59,14 @@ class Tokenizer {
   // Token ids of `text` (no BOS/EOS or template tokens are added). Ill-formed UTF-8 is repaired
   // (each bad sequence becomes U+FFFD) rather than rejected. Thread-safe.
   std::vector<int> encode(std::string_view text) const;
+  // The ids `text` takes as the continuation of preceding plain text (no added token at the join):
+  // encode(prefix + text) == encode(prefix) ++ encode_continuation(text) whenever the join is a
+  // pre-token boundary that no merge crosses (the prompt's piece joins, right after "\n"). Only
+  // a leading plain-text part differs from encode: it is not the start of a text between added
+  // tokens, so it gets no Prepend normaliser, no Metaspace "▁" and no ByteLevel prefix space (a
+  // SentencePiece-style tokenizer would otherwise write "(none)" as "▁(none)"). Byte-level
+  // tokenizers without add_prefix_space give exactly encode(text).
+  std::vector<int> encode_continuation(std::string_view text) const;
   // The pre-tokens (raw UTF-8 pieces that BPE merges within) of the text between added tokens,
   // after repair and normalisation — what a BPE trainer counts.
   std::vector<std::string> pre_tokenize(std::string_view text) const;
@@ -115,13 +123,15 @@ class Tokenizer {
   void read_decoder(const nlohmann::json& root, const std::string& where);
   void index_added_tokens();
   std::vector<Segment> split_added(std::string_view text, bool normalized_pass) const;
-  std::string normalize(std::string_view text) const;
-  void pretokenize(std::string_view text, bool at_input_start, std::vector<std::string>& pieces) const;
+  std::string normalize(std::string_view text, bool continues_text = false) const;
+  void pretokenize(std::string_view text, bool at_input_start, bool continues_text,
+                   std::vector<std::string>& pieces) const;
   void initial_symbols(const std::string& piece, std::vector<int>& sym) const;
   void bpe_word(const std::string& piece, std::vector<int>& out) const;
-  void encode_into(std::string_view text, std::vector<int>& out) const;
+  void encode_into(std::string_view text, bool continuation, std::vector<int>& out) const;
+  // `continuation`: text continues preceding plain text (encode_continuation).
   template <class OnAdded, class OnPiece>
-  void walk(std::string_view text, OnAdded&& on_added, OnPiece&& on_piece) const;
+  void walk(std::string_view text, bool continuation, OnAdded&& on_added, OnPiece&& on_piece) const;
 
   // model
   std::unordered_map<std::string, int> vocab_;  // byte-level token string -> id
