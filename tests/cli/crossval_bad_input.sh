@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad input to the out-of-fold and open-vocabulary paths: each case prints ONE line, exits 2 and
 # writes nothing. More folds than sequences; a model trained with another class split; a model
-# whose geometry frame disagrees with the preset; a simulator preset naming an unknown class.
+# whose geometry frame disagrees with the preset; lm.geometry unlike train.geometry; a simulator preset naming an unknown class.
 # usage: crossval_bad_input.sh <nova> <source-dir> <shared-data-dir>
 set -u
 NOVA=$1
@@ -25,6 +25,9 @@ if "$NOVA" version | grep -q "language-model scorer: built"; then  # the LM case
   sed -i "s#model: models/nova-tiny-kitti#model: $SRC/models/nova-tiny-kitti#" "$T/relative.yaml"
   check model_frame "uses the absolute geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
     "$NOVA" track --config "$T/relative.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --out "$T/out_model_frame"
+  printf 'extends: %s\ntrain: {geometry: text}\n' "$SRC/configs/kitti.yaml" > "$T/text_trained.yaml"
+  check prompt_geometry "$T/text_trained.yaml: lm.geometry is box but train.geometry is text" \
+    "$NOVA" track --config "$T/text_trained.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_prompt_geometry"
 fi
 sed 's/fp_classes: {car: 3, pedestrian: 2, truck: 1, bicycle: 1}/fp_classes: {car: 3, pedestrain: 2, truck: 1, bicycle: 1}/' \
   "$SRC/configs/sim/nuscenes.yaml" > "$T/sim_bad.yaml"

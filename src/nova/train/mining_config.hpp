@@ -40,6 +40,9 @@ struct MiningConfig {
   double jitter_size = 0.02;        // [m] σ on l, w, h
   double jitter_yaw = 0.02;         // [rad] σ on yaw
   bool hybrid_prompting = true;     // Novel / unlisted labels shown as "Unknown"
+  // Boxes in the prompt as `<box>` embeddings (the method) or as numbers in the text (the paper's
+  // Table III ablation); inference must use the same (lm.geometry).
+  model::GeometryMode geometry = model::GeometryMode::BoxToken;
   // Frame of the Geometry Encoder features (model/prompt.hpp): absolute is the release's;
   // track_relative is ours. Saved with the model, so inference uses what training used.
   model::GeometryFrame geometry_frame = model::GeometryFrame::Absolute;

@@ -77,6 +77,9 @@ const ConfigKeys<T>& train_keys() {
       block_key<T>("jitter", [](T& c) -> M& { return c.mining; }, jitter_keys(), "σ of the noise on positives' boxes"),
       bool_key<T>("hybrid_prompting", [](T& c) -> bool& { return c.mining.hybrid_prompting; },
                   "Novel and unlisted labels shown as Unknown"),
+      enum_key<T, model::GeometryMode>("geometry", [](T& c) -> model::GeometryMode& { return c.mining.geometry; },
+                                       {{"box", model::GeometryMode::BoxToken}, {"text", model::GeometryMode::Text}},
+                                       "boxes as <box> embeddings (the method) or numbers in the text; lm.geometry must match"),
       enum_key<T, model::GeometryFrame>(
           "geometry_frame", [](T& c) -> model::GeometryFrame& { return c.mining.geometry_frame; },
           enum_words({model::GeometryFrame::Absolute, model::GeometryFrame::TrackRelative}),
@@ -183,6 +186,9 @@ TrainConfig parse_train_config(const DatasetPreset& preset) {
 
 nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
   nlohmann::json j = to_json(train_keys().values(c));
+  // Recorded only when not the default, so that checkpoints and models written before the key
+  // existed keep their record (a resume compares it).
+  if (c.mining.geometry == model::GeometryMode::BoxToken) j.erase("geometry");
   j["method"] = method == TrainMethod::Lora ? "lora" : "full";
   if (method == TrainMethod::Lora) {
     j["lora"] = to_json(optim_keys().values(c.lora_optim));

@@ -168,6 +168,7 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
   popt.history_length = config.mining.history_length;
   popt.hybrid = config.mining.hybrid_prompting;
   popt.frame = config.mining.geometry_frame;
+  popt.geometry = config.mining.geometry;
   if (m->geo->geometry_frame != popt.frame && m->geo->geometry_frame != model::GeometryFrame::Absolute)
     throw Error(options.init_dir + ": model was trained with geometry frame " + model::to_string(m->geo->geometry_frame) +
                 ", the preset asks for " + model::to_string(popt.frame) + " (train.geometry_frame)");

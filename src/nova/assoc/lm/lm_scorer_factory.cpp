@@ -67,6 +67,18 @@ void check_model_geometry_frame(const nova::model::NovaLm& m, const std::string&
                       nova::model::to_string(want));
 }
 
+// The preset's train.geometry, when it states one, must be how the scorer writes boxes (lm.geometry):
+// a model trained on numbers in the text has never seen a `<box>` embedding, and the reverse.
+void check_prompt_geometry(nova::model::GeometryMode scoring, const nova::DatasetPreset& preset) {
+  const YAML::Node train = preset.section("train");
+  if (!train || !train.IsMap() || !train["geometry"] || !train["geometry"].IsScalar()) return;
+  const std::string trained = train["geometry"].Scalar();
+  const std::string used = scoring == nova::model::GeometryMode::Text ? "text" : "box";
+  if (trained != used)
+    throw nova::Error(preset.path + ": lm.geometry is " + used + " but train.geometry is " + trained +
+                      " (the model must be scored as it was trained)");
+}
+
 }  // namespace
 
 nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
@@ -88,6 +100,7 @@ nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
   check_model_class_split(cfg.model_dir, ctx.preset);
   auto model = nova::model::NovaLm::load(cfg.model_dir, cfg.adapter_dir);
   check_model_geometry_frame(*model, cfg.model_dir, ctx.preset);
+  check_prompt_geometry(cfg.scorer.prompt.geometry, ctx.preset);
   auto lm = std::make_unique<nova::LmScorer>(model, ctx.preset.split, cfg.scorer);
   s.description = nova::format_lm_config(cfg);
   if (cfg.kinematic_prior) {
