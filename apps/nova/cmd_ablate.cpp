@@ -2,11 +2,12 @@
 // ablation_grid.hpp) with the out-of-fold protocol of `nova crossval` and prints it in the paper's
 // layout. Writes
 //   OUT/<row>/preset.yaml   the row's preset (extends the grid's base preset)
-//   OUT/<row>/run.json      what the row was run with (preset text, folds, budget, data, detector)
+//   OUT/<row>/run.json      what the row runs with (preset text, folds, budget, data, detector)
 //   OUT/<row>/...           crossval's output for the row (models, results, summary.json)
 //   OUT/table.md            the table
 // A row whose run.json matches and whose summary.json exists is not run again, so a rerun only
-// fills in what is missing (or what changed).
+// fills in what is missing (or what changed); a row killed half-way resumes with the fold models
+// it had finished.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -80,14 +81,19 @@ int run_ablate_cmd(int argc, char** argv) {
     const auto& v = grid.variants[i];
     const fs::path dir = out / v.slug;
     const std::string summary = (dir / "summary.json").string(), stamp_path = (dir / "run.json").string();
-    const bool cached = fs::exists(summary) && fs::exists(stamp_path) && nova::read_text_file(stamp_path) == stamps[i];
-    if (cached) {
+    const bool same = fs::exists(stamp_path) && nova::read_text_file(stamp_path) == stamps[i];
+    if (same && fs::exists(summary)) {
       std::fprintf(stderr, "# row %zu/%zu '%s': cached in %s\n", i + 1, grid.variants.size(), v.name.c_str(), dir.c_str());
     } else {
-      // A changed row starts over: its fold models were trained for the old settings.
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      fs::create_directories(dir);
+      if (!same) {
+        // A new or changed row starts over: fold models trained for other settings must not be
+        // reused. An unfinished row with the same settings keeps its finished fold models
+        // (crossval reuses them).
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        fs::create_directories(dir);
+        nova::write_file_atomic(stamp_path, stamps[i]);
+      }
       const std::string preset_path = (dir / "preset.yaml").string();
       nova::write_file_atomic(preset_path, texts[i]);
       std::vector<std::string> a = {"--config", preset_path, "--data", args.get("data"), "--out", dir.string(),
@@ -100,7 +106,6 @@ int run_ablate_cmd(int argc, char** argv) {
         nova::cli::QuietStdout quiet;  // crossval's own table; the row's numbers are in the table below
         nova::cli::run_command("", "crossval", a);
       }
-      nova::write_file_atomic(stamp_path, stamps[i]);  // last: a killed row is run again
     }
     results[i] = nova::read_crossval_summary(summary, grid.scorer);
     shown[i] = &results[i];
