@@ -54,13 +54,8 @@ int run_ablate_cmd(int argc, char** argv) {
   const nova::AblationGrid grid = nova::load_ablation_grid(args.get("grid"));
   const nova::DatasetPreset base = nova::load_preset(grid.preset);
   const std::string metric = base.dataset == "nuscenes" ? "AMOTA" : "sAMOTA";
-  double budget = 0;
-  try {
-    budget = std::stod(args.get("budget"));
-  } catch (const std::exception&) {
-    budget = NAN;
-  }
-  if (!std::isfinite(budget) || budget <= 0 || budget > 100) throw nova::Error("--budget must be a number in (0, 100]");
+  const double budget = args.get_double("budget");  // a finite number, the whole text
+  if (budget <= 0 || budget > 100) throw nova::Error("--budget must be a number in (0, 100]");
   const int folds = args.get_int("folds");
   const fs::path out(args.get("out"));
   std::fprintf(stderr, "# nova ablate: table %s (%s), %zu rows, base preset %s, %d folds, budget %g\n", grid.table.c_str(),

@@ -52,5 +52,9 @@ printf 'table: T\ntitle: t\npreset: %s\nvariants:\n  - name: a\n  - name: a\n' "
 check duplicate_row "variants[1].name: 'a' appears twice" \
   "$NOVA" ablate --grid "$T/dup.yaml" --data "$T/data" --detector sim_ov --out "$T/out_duplicate_row"
 check bad_budget "--budget must be a number in (0, 100]" \
-  "$NOVA" ablate --grid "$T/grid.yaml" --data "$T/data" --budget nan --out "$T/out_bad_budget"
+  "$NOVA" ablate --grid "$T/grid.yaml" --data "$T/data" --budget 0 --out "$T/out_bad_budget"
+check nan_budget "--budget: must be a finite number, got 'nan'" \
+  "$NOVA" ablate --grid "$T/grid.yaml" --data "$T/data" --budget nan --out "$T/out_nan_budget"
+check trailing_budget "--budget: not a number: '1abc'" \
+  "$NOVA" ablate --grid "$T/grid.yaml" --data "$T/data" --budget 1abc --out "$T/out_trailing_budget"
 exit $fail
