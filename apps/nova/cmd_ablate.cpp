@@ -44,6 +44,8 @@ int run_ablate_cmd(int argc, char** argv) {
   args.option("grid", "YAML", "ablation grid, e.g. configs/ablations/table4_quality_loss.yaml", std::nullopt, true)
       .option("data", "DIR", "labelled dataset folder", std::nullopt, true)
       .option("out", "DIR", "output folder (one subfolder per row, table.md)", std::nullopt, true)
+      .option("preset", "YAML", "base preset for every row instead of the grid's `preset:` (e.g. configs/nuscenes.yaml\n"
+              "with --detector sim_ov to run a table on simulated open-vocabulary scenes)")
       .option("folds", "K", "number of folds", "5")
       .option("budget", "F", "training budget: each row trains F x its preset's epochs (at least 1)", "1")
       .option("detector", "NAME", "detector whose detections are read", "pointrcnn")
@@ -51,7 +53,12 @@ int run_ablate_cmd(int argc, char** argv) {
       .flag("quiet", "no per-fold progress");
   if (!args.parse(argc, argv)) return 0;
 
-  const nova::AblationGrid grid = nova::load_ablation_grid(args.get("grid"));
+  nova::AblationGrid grid = nova::load_ablation_grid(args.get("grid"));
+  if (args.has("preset")) {
+    // The same rows over another dataset's preset: each row's keys are laid over this one instead.
+    if (!fs::is_regular_file(args.get("preset"))) throw nova::Error("--preset: " + args.get("preset") + " is not a file");
+    grid.preset = args.get("preset");
+  }
   const nova::DatasetPreset base = nova::load_preset(grid.preset);
   const std::string metric = base.dataset == "nuscenes" ? "AMOTA" : "sAMOTA";
   const double budget = args.get_double("budget");  // a finite number, the whole text

@@ -46,11 +46,18 @@ sed -i 's/emit_lost: false}/emit_lost: true}/' "$T/grid.yaml"
 run > "$T/table3.txt" 2> "$T/log3.txt" || { echo "FAIL: third run exited $?"; fail=1; }
 [ "$(grep -c ': cached in' "$T/log3.txt")" -eq 1 ] || { echo "FAIL: expected exactly one cached row"; cat "$T/log3.txt"; fail=1; }
 grep -q 'emit_lost: true' "$T/out/not_reported/preset.yaml" || { echo "FAIL: the changed row's preset was not rewritten"; fail=1; }
+# --preset lays the same rows over another base preset, and the table says which.
+"$NOVA" ablate --grid "$T/grid.yaml" --preset "$SRC/configs/kitti_ab3dmot.yaml" --data "$T/data" --detector sim_ov \
+  --folds 2 --out "$T/out_preset" --quiet > "$T/table4.txt" 2> "$T/log4.txt" || { echo "FAIL: --preset run exited $?"; cat "$T/log4.txt"; fail=1; }
+grep -q '^Base preset: kitti_ab3dmot.yaml$' "$T/table4.txt" || { echo "FAIL: the table does not name the --preset"; fail=1; }
+grep -q "extends: .*configs/kitti_ab3dmot.yaml" "$T/out_preset/not_reported/preset.yaml" || { echo "FAIL: the row does not extend --preset"; fail=1; }
 
 source "$SRC/tests/cli/lib/check_error.sh"
 printf 'table: T\ntitle: t\npreset: %s\nvariants:\n  - name: a\n  - name: a\n' "$SRC/configs/kitti.yaml" > "$T/dup.yaml"
 check duplicate_row "variants[1].name: 'a' appears twice" \
   "$NOVA" ablate --grid "$T/dup.yaml" --data "$T/data" --detector sim_ov --out "$T/out_duplicate_row"
+check missing_preset "--preset: $T/nope.yaml is not a file" \
+  "$NOVA" ablate --grid "$T/grid.yaml" --preset "$T/nope.yaml" --data "$T/data" --out "$T/out_missing_preset"
 check bad_budget "--budget must be a number in (0, 100]" \
   "$NOVA" ablate --grid "$T/grid.yaml" --data "$T/data" --budget 0 --out "$T/out_bad_budget"
 check nan_budget "--budget: must be a finite number, got 'nan'" \

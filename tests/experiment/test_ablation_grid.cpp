@@ -86,6 +86,7 @@ TEST(AblationGrid, TheTableShowsOursNextToThePapersAndDashesForMissingRows) {
   EXPECT_NE(t.find("| L = 1 | 80.10 | 90.00 | 71.25 (paper 12.50) | 70.00 | 4 | 123.4 |"), std::string::npos) << t;
   EXPECT_NE(t.find("| L = 3 | – | – | – | – | – | – |"), std::string::npos) << t;
   EXPECT_NE(t.find("The paper's direction: longer helps"), std::string::npos);
+  EXPECT_NE(t.find("Base preset: base.yaml\n"), std::string::npos) << t;
 }
 
 TEST(AblationGrid, ReadsCrossvalsSummary) {

@@ -164,6 +164,7 @@ std::string render_ablation_table(const AblationGrid& grid, const std::string& m
     return ours + buf;
   };
   std::string s = "Table " + grid.table + " — " + grid.title + " (out-of-fold; " + metric + ", MOTA in %)\n\n";
+  s += "Base preset: " + std::filesystem::path(grid.preset).filename().string() + "\n\n";
   s += "| variant | All " + metric + " | Base " + metric + " | Novel " + metric + " | MOTA | IDS | FPS |\n";
   s += "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < grid.variants.size(); ++i) {
