@@ -50,4 +50,18 @@ for f in 10000 40000; do
   [ "$(tail -1 "$T/longres$f/0000.txt" | awk '{print $1}')" -gt $(( f * 9 / 10 )) ] || { echo "FAIL: the $f-frame sequence's results end early ($rows rows)"; fail=1; }
 done
 flat "track, one sequence of 10^4 -> 4x10^4 frames" "${long[10000]}" "${long[40000]}"
+
+# nuScenes layout: track reads the scene and sample tables and indexes the detections by sample,
+# one scene's boxes parsed at a time, and writes the submission scene by scene. What it keeps grows
+# with the number of samples (tokens, byte spans: ~1 KB per sample), so the check is a slope:
+# under 100 KB per added scene of 40 samples (holding every scene's trees, as before: ~5 MB).
+for n in 20 80; do
+  "$NOVA" simulate --preset configs/sim/nuscenes.yaml --format nuscenes --seed 402 --scenes $n --out "$T/nu$n" --quiet || exit 1
+  nu[$n]=$(rss "$NOVA" track --config configs/nuscenes.yaml --data "$T/nu$n" --detector sim_ov --scorer kinematic --out "$T/nures$n" --quiet)
+  samples=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['results']))" "$T/nures$n/tracking_submission.json")
+  [ "$samples" -eq $(( n * 40 )) ] || { echo "FAIL: the submission of $n scenes holds $samples samples, not $(( n * 40 ))"; fail=1; }
+done
+per_scene=$(( (nu[80] - nu[20]) / 60 ))
+if [ "$per_scene" -lt 100 ]; then echo "ok   nuScenes track, 20 -> 80 scenes: peak RSS ${nu[20]} KB -> ${nu[80]} KB ($per_scene KB per scene)"
+else echo "FAIL nuScenes track, 20 -> 80 scenes: peak RSS ${nu[20]} KB -> ${nu[80]} KB ($per_scene KB per scene, limit 100)"; fail=1; fi
 exit $fail

@@ -1,5 +1,6 @@
 #include "nova/data/nuscenes_db.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "nova/core/error.hpp"
@@ -13,16 +14,17 @@ using nujson::Where;
 
 namespace {
 
-// Reads one table file (a JSON array of records) and converts each record with `fn`.
+// Reads one table file (a JSON array of records) and converts each record with `fn` as it is parsed.
 template <typename Row, typename Fn>
-std::vector<Row> read_table(const fs::path& dir, const std::string& table, Fn fn) {
+std::vector<Row> read_table(const fs::path& dir, const std::string& table, bool wanted, Fn fn) {
+  if (!wanted) return {};
   const std::string path = (dir / (table + ".json")).string();
   if (!fs::exists(path)) throw Error(path + ": missing nuScenes table '" + table + "'");
-  const json j = nujson::parse_file(path);
-  if (!j.is_array()) throw Error(path + ": expected a JSON array of records");
+  // Record by record: the whole table's JSON tree (~7x the file) is never built.
   std::vector<Row> rows;
-  rows.reserve(j.size());
-  for (size_t i = 0; i < j.size(); ++i) rows.push_back(fn(j[i], Where{path, "record " + std::to_string(i)}));
+  nujson::for_each_record(path, [&](const json& record, std::size_t i) {
+    rows.push_back(fn(record, Where{path, "record " + std::to_string(i)}));
+  });
   return rows;
 }
 
@@ -54,12 +56,26 @@ void index_tokens(std::unordered_map<std::string, int>& m, const Rows& rows, con
 
 }  // namespace
 
-NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::string& version) {
+const std::vector<std::string>& nuscenes_table_names() {
+  static const std::vector<std::string> names = {"scene",    "sample",            "sample_annotation", "instance", "category",
+                                                 "sample_data", "ego_pose",       "calibrated_sensor", "sensor",   "attribute",
+                                                 "visibility",  "log",            "map"};
+  return names;
+}
+
+NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::string& version,
+                                        const std::vector<std::string>& tables) {
   const fs::path dir = fs::path(dataroot) / version;
   if (!fs::is_directory(dir)) throw Error(dir.string() + ": nuScenes version folder not found");
+  const auto& known = nuscenes_table_names();
+  for (const auto& t : tables)
+    NOVA_ASSERT(std::find(known.begin(), known.end(), t) != known.end());  // a caller's typo, not input
+  auto wanted = [&](const char* table) {
+    return tables.empty() || std::find(tables.begin(), tables.end(), table) != tables.end();
+  };
   NuScenesDatabase db;
   using namespace nujson;
-  db.scene = read_table<NuScenesScene>(dir, "scene", [](const json& r, const Where& w) {
+  db.scene = read_table<NuScenesScene>(dir, "scene", wanted("scene"), [](const json& r, const Where& w) {
     NuScenesScene s;
     s.token = get_string(r, "token", w);
     s.log_token = get_string(r, "log_token", w);
@@ -70,7 +86,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.description = r.contains("description") ? get_string_or_empty(r, "description", w) : "";
     return s;
   });
-  db.sample = read_table<NuScenesSample>(dir, "sample", [](const json& r, const Where& w) {
+  db.sample = read_table<NuScenesSample>(dir, "sample", wanted("sample"), [](const json& r, const Where& w) {
     NuScenesSample s;
     s.token = get_string(r, "token", w);
     s.timestamp = get_int(r, "timestamp", w);
@@ -79,7 +95,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.scene_token = get_string(r, "scene_token", w);
     return s;
   });
-  db.sample_annotation = read_table<NuScenesSampleAnnotation>(dir, "sample_annotation", [](const json& r, const Where& w) {
+  db.sample_annotation = read_table<NuScenesSampleAnnotation>(dir, "sample_annotation", wanted("sample_annotation"), [](const json& r, const Where& w) {
     NuScenesSampleAnnotation a;
     a.token = get_string(r, "token", w);
     a.sample_token = get_string(r, "sample_token", w);
@@ -95,7 +111,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     a.next = get_string_or_empty(r, "next", w);
     return a;
   });
-  db.instance = read_table<NuScenesInstance>(dir, "instance", [](const json& r, const Where& w) {
+  db.instance = read_table<NuScenesInstance>(dir, "instance", wanted("instance"), [](const json& r, const Where& w) {
     NuScenesInstance s;
     s.token = get_string(r, "token", w);
     s.category_token = get_string(r, "category_token", w);
@@ -104,14 +120,14 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.last_annotation_token = get_string(r, "last_annotation_token", w);
     return s;
   });
-  db.category = read_table<NuScenesCategory>(dir, "category", [](const json& r, const Where& w) {
+  db.category = read_table<NuScenesCategory>(dir, "category", wanted("category"), [](const json& r, const Where& w) {
     NuScenesCategory s;
     s.token = get_string(r, "token", w);
     s.name = get_string(r, "name", w);
     s.description = r.contains("description") ? get_string_or_empty(r, "description", w) : "";
     return s;
   });
-  db.sample_data = read_table<NuScenesSampleData>(dir, "sample_data", [](const json& r, const Where& w) {
+  db.sample_data = read_table<NuScenesSampleData>(dir, "sample_data", wanted("sample_data"), [](const json& r, const Where& w) {
     NuScenesSampleData s;
     s.token = get_string(r, "token", w);
     s.sample_token = get_string(r, "sample_token", w);
@@ -127,7 +143,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.next = r.contains("next") ? get_string_or_empty(r, "next", w) : "";
     return s;
   });
-  db.ego_pose = read_table<NuScenesEgoPose>(dir, "ego_pose", [](const json& r, const Where& w) {
+  db.ego_pose = read_table<NuScenesEgoPose>(dir, "ego_pose", wanted("ego_pose"), [](const json& r, const Where& w) {
     NuScenesEgoPose s;
     s.token = get_string(r, "token", w);
     s.timestamp = get_int(r, "timestamp", w);
@@ -135,7 +151,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.translation = get_finite_array<3>(r, "translation", w);
     return s;
   });
-  db.calibrated_sensor = read_table<NuScenesCalibratedSensor>(dir, "calibrated_sensor", [](const json& r, const Where& w) {
+  db.calibrated_sensor = read_table<NuScenesCalibratedSensor>(dir, "calibrated_sensor", wanted("calibrated_sensor"), [](const json& r, const Where& w) {
     NuScenesCalibratedSensor s;
     s.token = get_string(r, "token", w);
     s.sensor_token = get_string(r, "sensor_token", w);
@@ -156,18 +172,18 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     }
     return s;
   });
-  db.sensor = read_table<NuScenesSensor>(dir, "sensor", [](const json& r, const Where& w) {
+  db.sensor = read_table<NuScenesSensor>(dir, "sensor", wanted("sensor"), [](const json& r, const Where& w) {
     return NuScenesSensor{get_string(r, "token", w), get_string(r, "channel", w), get_string(r, "modality", w)};
   });
-  db.attribute = read_table<NuScenesAttribute>(dir, "attribute", [](const json& r, const Where& w) {
+  db.attribute = read_table<NuScenesAttribute>(dir, "attribute", wanted("attribute"), [](const json& r, const Where& w) {
     return NuScenesAttribute{get_string(r, "token", w), get_string(r, "name", w),
                              r.contains("description") ? get_string_or_empty(r, "description", w) : ""};
   });
-  db.visibility = read_table<NuScenesVisibility>(dir, "visibility", [](const json& r, const Where& w) {
+  db.visibility = read_table<NuScenesVisibility>(dir, "visibility", wanted("visibility"), [](const json& r, const Where& w) {
     return NuScenesVisibility{get_string(r, "token", w), get_string(r, "level", w),
                               r.contains("description") ? get_string_or_empty(r, "description", w) : ""};
   });
-  db.log = read_table<NuScenesLog>(dir, "log", [](const json& r, const Where& w) {
+  db.log = read_table<NuScenesLog>(dir, "log", wanted("log"), [](const json& r, const Where& w) {
     NuScenesLog s;
     s.token = get_string(r, "token", w);
     s.logfile = r.contains("logfile") ? get_string_or_empty(r, "logfile", w) : "";
@@ -176,7 +192,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.location = r.contains("location") ? get_string_or_empty(r, "location", w) : "";
     return s;
   });
-  db.map = read_table<NuScenesMap>(dir, "map", [](const json& r, const Where& w) {
+  db.map = read_table<NuScenesMap>(dir, "map", wanted("map"), [](const json& r, const Where& w) {
     NuScenesMap s;
     s.token = get_string(r, "token", w);
     s.category = r.contains("category") ? get_string_or_empty(r, "category", w) : "";

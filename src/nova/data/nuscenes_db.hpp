@@ -143,9 +143,14 @@ class NuScenesIndex {
   std::unordered_map<std::string, int> lidar_sd_of_sample_;
 };
 
-// Reads DATAROOT/<version>/*.json. Every table listed in NuScenesDatabase must exist. Throws
-// nova::Error "<file>: record N: field 'x': ..." on malformed JSON or missing/mistyped fields.
-NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::string& version);
+// Reads DATAROOT/<version>/*.json, each table record by record (never a whole table's JSON tree).
+// `tables`: only these (names as nuscenes_table_names() lists them; empty = all), the others left
+// empty — `nova track` needs scene and sample alone, not the 1 GB of sample_data.json of a full
+// release. Every table read must exist. Throws nova::Error "<file>: record N: field 'x': ..." on
+// malformed JSON or missing/mistyped fields.
+NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::string& version,
+                                        const std::vector<std::string>& tables = {});
+const std::vector<std::string>& nuscenes_table_names();  // the 13 tables of NuScenesDatabase
 
 // Writes DATAROOT/<version>/*.json (folders created). Each table is serialized in memory
 // first and written atomically.

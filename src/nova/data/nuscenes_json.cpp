@@ -4,6 +4,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/json_spans.hpp"
 #include "nova/data/strict_json.hpp"
 
 namespace nova::nujson {
@@ -39,6 +40,16 @@ std::string replace_non_finite_literals(const std::string& in) {
 
 json parse_file(const std::string& path) {
   return parse_json_strict(replace_non_finite_literals(read_text_file(path)), path);
+}
+
+void for_each_record(const std::string& path, const std::function<void(const json& record, std::size_t index)>& fn) {
+  scan_json_array(path, [&](std::size_t i, const JsonSpan& span, std::string_view text) {
+    fn(parse_record(text, path, span.offset), i);
+  });
+}
+
+json parse_record(std::string_view text, const std::string& path, std::uint64_t offset) {
+  return parse_json_strict(replace_non_finite_literals(std::string(text)), path, offset);
 }
 
 const json& member(const json& obj, const char* key, const Where& w) {

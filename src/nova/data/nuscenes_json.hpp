@@ -3,8 +3,11 @@
 // submissions): every failure is one line naming the file and the field, e.g.
 // "v1.0-mini/sample.json: record 12: field 'timestamp': expected an integer".
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +18,11 @@ using nlohmann::json;
 
 // Parses a whole file; malformed JSON or a duplicate key → "path: ..." (strict_json.hpp).
 json parse_file(const std::string& path);
+// Streams a file holding a JSON array of records (a table): fn(record, index) per element, one
+// record's tree in memory at a time, the file read in chunks (json_spans.hpp).
+void for_each_record(const std::string& path, const std::function<void(const json& record, std::size_t index)>& fn);
+// One record's text (a span of `path` starting at byte `offset`), parsed as parse_file parses.
+json parse_record(std::string_view text, const std::string& path, std::uint64_t offset);
 
 // Where a value sits: file plus a field path such as "results.<token>[3]" or "record 12".
 struct Where {

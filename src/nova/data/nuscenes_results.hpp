@@ -10,11 +10,14 @@
 // NaN, written as null), positive sizes, finite scores, known class names, ≤ 500 boxes per
 // sample. Errors name the file and field: "sub.json: results.<token>[3]: field 'size': ...".
 #include <array>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "nova/data/json_spans.hpp"
 #include "nova/data/nuscenes_db.hpp"
 
 namespace nova {
@@ -51,8 +54,47 @@ constexpr int kNuScenesMaxBoxesPerSample = 500;
 NuScenesResults read_nuscenes_detections(const std::string& path, const std::set<std::string>* allowed_names = nullptr);
 void write_nuscenes_detections(const std::string& path, const NuScenesResults& r);
 
+// A detection-results file indexed by sample token: every box is validated once when the index
+// is built (errors as read_nuscenes_detections), but only each sample's byte span is kept
+// (json_spans.hpp); boxes(token) reads that sample again. So `nova track` holds one scene's
+// detections, not the file's.
+class NuScenesDetectionIndex {
+ public:
+  explicit NuScenesDetectionIndex(const std::string& path, const std::set<std::string>* allowed_names = nullptr);
+  const std::string& path() const { return path_; }
+  bool has(const std::string& token) const { return spans_.count(token) != 0; }
+  const std::unordered_map<std::string, JsonSpan>& samples() const { return spans_; }
+  std::vector<NuScenesBox> boxes(const std::string& token) const;
+
+ private:
+  std::string path_;
+  std::set<std::string> allowed_;
+  std::unordered_map<std::string, JsonSpan> spans_;
+};
+
 // tracking_name must be one of the 7 tracking classes.
 NuScenesResults read_nuscenes_tracking(const std::string& path);
 void write_nuscenes_tracking(const std::string& path, const NuScenesResults& r);
+
+// A tracking submission written sample by sample, so that `nova track` holds one scene's results:
+// the bytes write_nuscenes_tracking writes for the same samples, except that samples appear in
+// the order added (scene by scene) rather than sorted by token (readers key them by token). The
+// file is created at once and is complete after finish(); the caller writes it somewhere staged
+// (StagedOutputFolder), so a run that fails half-way leaves nothing.
+class NuScenesTrackingWriter {
+ public:
+  explicit NuScenesTrackingWriter(const std::string& path, const NuScenesMeta& meta = {});
+  ~NuScenesTrackingWriter();
+  NuScenesTrackingWriter(const NuScenesTrackingWriter&) = delete;
+  NuScenesTrackingWriter& operator=(const NuScenesTrackingWriter&) = delete;
+  void add_sample(const std::string& token, const std::vector<NuScenesBox>& boxes);
+  void finish();  // closing brackets, flushed and synced; errors name the file
+
+ private:
+  void put(const std::string& text);
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  long samples_ = 0;
+};
 
 }  // namespace nova

@@ -51,13 +51,13 @@ class DuplicateKeyDom {
 
 }  // namespace
 
-nlohmann::json parse_json_strict(std::string_view text, const std::string& path) {
+nlohmann::json parse_json_strict(std::string_view text, const std::string& path, std::uint64_t base_offset) {
   json out;
   DuplicateKeyDom sax(out);
   try {
     json::sax_parse(text.begin(), text.end(), &sax);
   } catch (const json::parse_error& e) {
-    throw Error(path + ": malformed JSON at byte " + std::to_string(e.byte));
+    throw Error(path + ": malformed JSON at byte " + std::to_string(base_offset + e.byte));
   } catch (const json::exception& e) {
     // e.g. out_of_range for a number literal beyond double (found by fuzz_nuscenes_submission).
     throw Error(path + ": malformed JSON: " + std::string(e.what()).substr(0, 120));
