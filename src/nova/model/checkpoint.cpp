@@ -1,5 +1,8 @@
 #include "nova/model/checkpoint.hpp"
 
+#include "nova/model/parameter_init.hpp"
+
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <vector>
@@ -45,7 +48,15 @@ size_t load_parameters(torch::nn::Module& module, const std::vector<SafetensorsF
     if (c10::IntArrayRef(info->shape) != param.sizes())
       throw Error(file->path() + ": " + key + ": shape " + shape_string(info->shape) + " does not match the model's " +
                   shape_string(param.sizes()));
-    param.copy_(read_tensor(*file, *info).to(param.scalar_type()));
+    // Straight from the mapped file into the parameter (copy_ converts bf16 → f32 on the way): no
+    // staging copy of the tensor, which for a 3B embedding was 0.8 GB bf16 plus 1.6 GB f32.
+    const std::byte* bytes = file->data(*info);
+    const auto type = *to_torch_dtype(info->dtype);
+    if (reinterpret_cast<std::uintptr_t>(bytes) % c10::elementSize(type) == 0)
+      param.copy_(torch::from_blob(const_cast<std::byte*>(bytes), info->shape, torch::TensorOptions().dtype(type)));
+    else
+      param.copy_(read_tensor(*file, *info));  // unaligned (an unpadded header): via an aligned copy
+    file->release(*info);  // the mapped bytes leave this process's memory: no second copy stays
     ++loaded;
   }
   return loaded;
@@ -120,7 +131,10 @@ Qwen2ForCausalLM load_qwen2(const std::string& dir) {
   for (const auto& path : resolve_checkpoint_files(dir)) files.push_back(SafetensorsFile::open(path));
   check_config_matches_checkpoint(cfg, files, config_path);
   check_fused_weights(cfg, files);  // phi3: every fused shape, before the decoder is allocated
-  Qwen2ForCausalLM m(cfg);
+  Qwen2ForCausalLM m = [&] {
+    SkipParameterInit every_parameter_is_loaded_below;  // (a missing one is an error)
+    return Qwen2ForCausalLM(cfg);
+  }();
   LoadOptions opt;
   opt.may_be_missing = [](const std::string&) { return false; };
   opt.select = [&cfg](const std::string& name) { return !is_fused_part(cfg, name); };

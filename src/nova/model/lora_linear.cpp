@@ -3,16 +3,20 @@
 #include <cmath>
 
 #include "nova/core/error.hpp"
+#include "nova/model/parameter_init.hpp"
 
 namespace nova::model {
 
 LoraLinearImpl::LoraLinearImpl(int64_t in_features, int64_t out_features, bool with_bias) {
-  // Same default init as torch.nn.Linear; checkpoints normally overwrite it.
+  // Same default init as torch.nn.Linear; checkpoints normally overwrite it (and then skip it).
+  const bool init = !parameter_init_skipped();
   weight = register_parameter("weight", torch::empty({out_features, in_features}));
-  torch::nn::init::kaiming_uniform_(weight, std::sqrt(5.0));
+  if (init) torch::nn::init::kaiming_uniform_(weight, std::sqrt(5.0));
   if (with_bias) {
     const double bound = 1.0 / std::sqrt(static_cast<double>(in_features));
-    bias = register_parameter("bias", torch::empty({out_features}).uniform_(-bound, bound));
+    torch::Tensor b = torch::empty({out_features});
+    if (init) b.uniform_(-bound, bound);  // before it is a parameter (an in-place op on a leaf that needs grad)
+    bias = register_parameter("bias", b);
   }
 }
 

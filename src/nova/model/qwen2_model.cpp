@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "nova/core/error.hpp"
+#include "nova/model/parameter_init.hpp"
 
 namespace nova::model {
 namespace F = torch::nn::functional;
@@ -102,7 +103,8 @@ torch::Tensor Qwen2AttentionImpl::forward(const torch::Tensor& x, const torch::T
 }
 
 Qwen2MLPImpl::Qwen2MLPImpl(const Qwen2Config& c) {
-  auto lin = [](int64_t i, int64_t o) { return torch::nn::Linear(torch::nn::LinearOptions(i, o).bias(false)); };
+  // LoraLinear, not torch::nn::Linear: the same init, which SkipParameterInit can skip.
+  auto lin = [](int64_t i, int64_t o) { return LoraLinear(i, o, false); };
   gate_proj = register_module("gate_proj", lin(c.hidden_size, c.intermediate_size));
   up_proj = register_module("up_proj", lin(c.hidden_size, c.intermediate_size));
   down_proj = register_module("down_proj", lin(c.intermediate_size, c.hidden_size));
@@ -129,7 +131,9 @@ torch::Tensor Qwen2DecoderLayerImpl::forward(const torch::Tensor& x, const torch
 
 Qwen2ModelImpl::Qwen2ModelImpl(const Qwen2Config& c) : config(c) {
   validate(c);
-  embed_tokens = register_module("embed_tokens", torch::nn::Embedding(c.vocab_size, c.hidden_size));
+  torch::nn::EmbeddingOptions embedding(c.vocab_size, c.hidden_size);
+  if (parameter_init_skipped()) embedding._weight(torch::empty({c.vocab_size, c.hidden_size}));  // no normal_ draw
+  embed_tokens = register_module("embed_tokens", torch::nn::Embedding(embedding));
   layers = register_module("layers", torch::nn::ModuleList());
   for (int i = 0; i < c.num_hidden_layers; ++i) {
     layer_list.push_back(Qwen2DecoderLayer(c));
@@ -172,8 +176,7 @@ torch::Tensor Qwen2ModelImpl::forward_blocks(const torch::Tensor& inputs_embeds,
 Qwen2ForCausalLMImpl::Qwen2ForCausalLMImpl(const Qwen2Config& c) : config(c) {
   model = register_module("model", Qwen2Model(c));
   if (!c.tie_word_embeddings)
-    lm_head = register_module("lm_head",
-                              torch::nn::Linear(torch::nn::LinearOptions(c.hidden_size, c.vocab_size).bias(false)));
+    lm_head = register_module("lm_head", LoraLinear(c.hidden_size, c.vocab_size, false));
 }
 
 torch::Tensor Qwen2ForCausalLMImpl::embed(const torch::Tensor& ids) { return model->embed_tokens->forward(ids); }
@@ -222,7 +225,10 @@ Qwen2ForCausalLM cast_decoder(Qwen2ForCausalLM src, torch::ScalarType dtype) {
   for (auto& [path, lin] : src->attention_projections())
     if (lin->has_lora() && !lin->merged()) throw Error("cast_decoder: " + path + " has an unmerged LoRA adapter");
   torch::NoGradGuard no_grad;
-  Qwen2ForCausalLM dst(src->config);
+  Qwen2ForCausalLM dst = [&] {
+    SkipParameterInit every_parameter_is_replaced_below;
+    return Qwen2ForCausalLM(src->config);
+  }();
   const auto from = src->named_parameters(true);
   for (auto& item : dst->named_parameters(true)) {
     const torch::Tensor* s = from.find(item.key());

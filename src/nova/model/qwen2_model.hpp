@@ -57,7 +57,7 @@ class Qwen2MLPImpl : public torch::nn::Module {
  public:
   explicit Qwen2MLPImpl(const Qwen2Config& c);
   torch::Tensor forward(const torch::Tensor& x);  // down(silu(gate(x)) · up(x))
-  torch::nn::Linear gate_proj{nullptr}, up_proj{nullptr}, down_proj{nullptr};
+  LoraLinear gate_proj{nullptr}, up_proj{nullptr}, down_proj{nullptr};  // no adapters here; LoraLinear for its init
 };
 TORCH_MODULE(Qwen2MLP);
 
@@ -110,7 +110,7 @@ class Qwen2ForCausalLMImpl : public torch::nn::Module {
   std::vector<std::pair<std::string, LoraLinear>> attention_projections();
 
   Qwen2Model model{nullptr};
-  torch::nn::Linear lm_head{nullptr};  // null when tie_word_embeddings
+  LoraLinear lm_head{nullptr};  // null when tie_word_embeddings
   Qwen2Config config;
 };
 TORCH_MODULE(Qwen2ForCausalLM);

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cerrno>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -270,6 +271,16 @@ const TensorInfo* SafetensorsFile::find(const std::string& name) const {
 const std::byte* SafetensorsFile::data(const TensorInfo& t) const {
   NOVA_ASSERT(map_ && t.begin <= t.end && t.end <= header_.data_size);
   return map_->base + header_.data_start + t.begin;
+}
+
+void SafetensorsFile::release(const TensorInfo& t) const {
+  const std::byte* begin = data(t);
+  const std::uintptr_t page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) / page * page;
+  const std::uintptr_t hi = (reinterpret_cast<std::uintptr_t>(begin) + (t.end - t.begin)) / page * page;
+  // Whole pages inside the tensor only (a neighbour's bytes may still be needed). Advice, not a
+  // requirement: a failure changes nothing but the memory figure.
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
 }
 
 // ---- writer ----------------------------------------------------------------------------------

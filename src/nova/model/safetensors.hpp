@@ -54,6 +54,10 @@ class SafetensorsFile {  // read-only, mmap'd, header fully validated on open; c
   // Pointer to the tensor's bytes (little-endian, row-major). Not necessarily aligned to the
   // element size when the writer did not pad the header: copy with memcpy when in doubt.
   const std::byte* data(const TensorInfo& t) const;
+  // Drops the tensor's mapped pages from this process's resident memory once it has been copied
+  // (madvise DONTNEED: read again from the file if touched), so that loading a model holds its
+  // parameters and not also the file's bytes (a 6.1 GB bf16 3B checkpoint stayed resident).
+  void release(const TensorInfo& t) const;
   const std::map<std::string, std::string>& metadata() const { return header_.metadata; }
   const std::string& path() const { return path_; }
 
