@@ -1,6 +1,5 @@
-# The paper's Table V, the half nova runs: hybrid prompting (Novel classes shown as Unknown) against
-# showing every class by its label. (The paper's third row, discarding Novel objects from training,
-# is not implemented yet.)
+# The paper's Table V: hybrid prompting (Novel classes shown as Unknown) against showing every class
+# by its label, and against discarding Novel objects from training (train.discard_novel).
 # nova ablate --grid configs/ablations/table5_hybrid.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t5
 table: V
 title: Hybrid prompting
@@ -12,3 +11,5 @@ variants:
     set: {}
   - name: every class by its label
     set: {train: {hybrid_prompting: false}, lm: {hybrid: false}}
+  - name: Novel objects discarded from training
+    set: {train: {discard_novel: true}}

@@ -148,6 +148,50 @@ TEST(SampleMiner, PositivesShareIdentityNegativesNever) {
   EXPECT_EQ(n, 95);
 }
 
+// discard_novel (the paper's Table V alternative to hybrid prompting): no pair shows a Novel
+// object, neither as a track nor as a negative; without it the same scene's pedestrian is in.
+TEST(SampleMiner, DiscardingNovelLeavesNoNovelObjectInAnyPair) {
+  Sequence scene = synthetic_scene(3, 20);
+  for (int t = 0; t < 20; ++t) {  // a pedestrian (Novel in the KITTI split) walking between the lanes
+    GtObject g = gt_car(t, 99, 0.5 * t, 1.5);
+    g.type = "Pedestrian";
+    g.label = "pedestrian";
+    g.box = Box3D{0.5 * t, 1.5, 0.9, 0.8, 0.6, 1.8, 0.0};
+    scene.gt[t].push_back(g);
+    scene.frames[t].detections.push_back(
+        nova::testing::det("pedestrian").frame(t).at(0.5 * t + 0.05, 1.5, 0.9).size(0.8, 0.6, 1.8));
+  }
+  auto shows_pedestrian = [](SampleMiner& m) {
+    int n = 0;
+    auto st = m.stream(0);
+    PairSample s;
+    while (st.next(s)) {
+      bool p = s.track_id == 99 || s.candidate.gt_id == 99 || s.candidate.label == "pedestrian";
+      for (const auto& h : s.history) p = p || h.label == "pedestrian";
+      n += p;
+    }
+    return n;
+  };
+  MiningConfig c;
+  c.seed = 2;
+  SampleMiner kept({scene}, kitti_split(), c);
+  EXPECT_EQ(kept.num_anchors(), 4u * 19u);
+  EXPECT_GT(shows_pedestrian(kept), 0);
+  c.discard_novel = true;
+  SampleMiner discarded({scene}, kitti_split(), c);
+  EXPECT_EQ(discarded.num_anchors(), 3u * 19u);
+  EXPECT_EQ(shows_pedestrian(discarded), 0);
+  // On-policy pairs showing a Novel label are dropped, the others kept.
+  PairSample base_pair, novel_pair;
+  base_pair.candidate.label = "car";
+  base_pair.history = {base_pair.candidate};
+  novel_pair.candidate.label = "car";
+  novel_pair.history = {base_pair.candidate};
+  novel_pair.history[0].label = "pedestrian";
+  discarded.set_on_policy({base_pair, novel_pair, base_pair});
+  EXPECT_EQ(discarded.num_on_policy(), 2u);
+}
+
 TEST(SampleMiner, HistoryIsTheLastThreeObservations) {
   MiningConfig c;
   SampleMiner m({synthetic_scene(1, 10)}, kitti_split(), c);

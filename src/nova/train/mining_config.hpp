@@ -40,6 +40,11 @@ struct MiningConfig {
   double jitter_size = 0.02;        // [m] σ on l, w, h
   double jitter_yaw = 0.02;         // [rad] σ on yaw
   bool hybrid_prompting = true;     // Novel / unlisted labels shown as "Unknown"
+  // The paper's Table V alternative to hybrid prompting: Novel objects left out of training
+  // altogether — detections tied to a Novel GT object or labelled with a Novel class are removed
+  // from the pairs' pools (neither tracks nor negatives), Novel GT objects make no tracks, and
+  // on-policy pairs that show a Novel label are dropped.
+  bool discard_novel = false;
   // Boxes in the prompt as `<box>` embeddings (the method) or as numbers in the text (the paper's
   // Table III ablation); inference must use the same (lm.geometry).
   model::GeometryMode geometry = model::GeometryMode::BoxToken;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <set>
 
 #include "nova/core/error.hpp"
 #include "nova/core/iou.hpp"
@@ -58,10 +59,21 @@ SampleMiner::SampleMiner(std::vector<Sequence> sequences, const ClassSplit& spli
       static const std::vector<GtObject> kNone;
       const auto& gt = t < seq.gt.size() ? seq.gt[t] : kNone;
       std::map<int, const GtObject*> gt_by_id;
-      for (const auto& g : gt)
-        if (g.track_id >= 0 && !g.label.empty() && split_.is_known(g.label)) gt_by_id[g.track_id] = &g;
+      std::set<int> novel_ids;  // GT objects of a Novel class (config.discard_novel)
+      for (const auto& g : gt) {
+        if (g.track_id < 0 || g.label.empty() || !split_.is_known(g.label)) continue;
+        if (config_.discard_novel && split_.group(g.label) == ClassGroup::Novel) {
+          novel_ids.insert(g.track_id);
+          continue;
+        }
+        gt_by_id[g.track_id] = &g;
+      }
       if (config_.source == BoxSource::Detections) {
         pool[t] = seq.frames[t].detections;
+        if (config_.discard_novel)
+          std::erase_if(pool[t], [&](const Detection& d) {
+            return novel_ids.count(d.gt_id) != 0 || split_.group(d.label) == ClassGroup::Novel;
+          });
       } else {
         for (const auto& [id, g] : gt_by_id) {
           Detection d;
@@ -95,6 +107,16 @@ SampleMiner::SampleMiner(std::vector<Sequence> sequences, const ClassSplit& spli
           anchors_.push_back(Anchor{static_cast<uint32_t>(s), k, o});
     }
   }
+}
+
+void SampleMiner::set_on_policy(std::vector<PairSample> pairs) {
+  if (config_.discard_novel) {
+    auto novel = [&](const Detection& d) { return split_.group(d.label) == ClassGroup::Novel; };
+    std::erase_if(pairs, [&](const PairSample& p) {
+      return novel(p.candidate) || std::any_of(p.history.begin(), p.history.end(), novel);
+    });
+  }
+  on_policy_ = std::move(pairs);
 }
 
 std::vector<uint32_t> SampleMiner::epoch_order(int epoch, bool shuffle) const {

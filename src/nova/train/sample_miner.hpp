@@ -26,7 +26,8 @@ class SampleMiner {
 
   std::size_t num_anchors() const { return anchors_.size(); }
   // Pairs recorded from the tracker (train/on_policy_pairs.hpp), drawn at config.ratio_on_policy.
-  void set_on_policy(std::vector<PairSample> pairs) { on_policy_ = std::move(pairs); }
+  // With config.discard_novel, pairs showing a Novel label are dropped.
+  void set_on_policy(std::vector<PairSample> pairs);
   std::size_t num_on_policy() const { return on_policy_.size(); }
   const MiningConfig& config() const { return config_; }
   const std::vector<Sequence>& sequences() const { return sequences_; }

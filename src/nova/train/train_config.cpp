@@ -77,6 +77,8 @@ const ConfigKeys<T>& train_keys() {
       block_key<T>("jitter", [](T& c) -> M& { return c.mining; }, jitter_keys(), "σ of the noise on positives' boxes"),
       bool_key<T>("hybrid_prompting", [](T& c) -> bool& { return c.mining.hybrid_prompting; },
                   "Novel and unlisted labels shown as Unknown"),
+      bool_key<T>("discard_novel", [](T& c) -> bool& { return c.mining.discard_novel; },
+                  "Novel objects left out of training altogether (the paper's Table V alternative to hybrid prompting)"),
       enum_key<T, model::GeometryMode>("geometry", [](T& c) -> model::GeometryMode& { return c.mining.geometry; },
                                        {{"box", model::GeometryMode::BoxToken}, {"text", model::GeometryMode::Text}},
                                        "boxes as <box> embeddings (the method) or numbers in the text; lm.geometry must match"),
@@ -189,6 +191,7 @@ nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
   // Recorded only when not the default, so that checkpoints and models written before the key
   // existed keep their record (a resume compares it).
   if (c.mining.geometry == model::GeometryMode::BoxToken) j.erase("geometry");
+  if (!c.mining.discard_novel) j.erase("discard_novel");
   j["method"] = method == TrainMethod::Lora ? "lora" : "full";
   if (method == TrainMethod::Lora) {
     j["lora"] = to_json(optim_keys().values(c.lora_optim));
