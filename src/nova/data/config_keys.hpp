@@ -93,12 +93,18 @@ std::string block_reference_row(const std::string& key, const std::string& doc);
 
 // A key's value with its type, for writers other than the dump (`nova train` writes its
 // settings as JSON): a scalar, a list, or a mapping's keys in table order.
-struct ConfigValue;
-using ConfigFields = std::vector<std::pair<std::string, ConfigValue>>;
+// (A named struct, not std::pair: clang rejects std::pair's traits over the incomplete ConfigValue.)
+struct ConfigField;
+using ConfigFields = std::vector<ConfigField>;
 struct ConfigValue {
   std::variant<bool, long long, unsigned long long, double, std::string, std::vector<std::string>, std::vector<double>,
                ConfigFields>
       v;
+};
+struct ConfigField {
+  ConfigField(std::string name, ConfigValue value) : first(std::move(name)), second(std::move(value)) {}
+  std::string first;   // the key
+  ConfigValue second;  // its value
 };
 
 template <class Config>
