@@ -95,7 +95,9 @@ int run_init(int argc, char** argv) {
     cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;  // the embedding covers every token id
   }
   auto m = model::make_random_nova_lm(cfg, tok, init);
-  model::write_model_dir(*m, out, dt == "bf16" ? DType::BF16 : DType::F32);
+  const DType dtype = dt == "bf16" ? DType::BF16 : DType::F32;
+  model::cast_decoder_in_place(*m, dtype);  // not held twice while it is written
+  model::write_model_dir(*m, out, dtype);
   std::printf("wrote %s: %s, %d layers, hidden %d, heads %d/%d, MLP %d, vocab %d, %s weights\n", out.c_str(),
               arch.c_str(), cfg.num_hidden_layers, cfg.hidden_size, cfg.num_attention_heads, cfg.num_key_value_heads,
               cfg.intermediate_size, cfg.vocab_size, dt.c_str());

@@ -9,7 +9,9 @@
 #include "nova/model/bpe_trainer.hpp"
 #include "nova/model/checkpoint.hpp"
 #include "nova/model/nova_lm.hpp"
+#include "nova/model/parameter_init.hpp"
 #include "nova/model/phi3_longrope_factors.hpp"
+#include "nova/model/torch_util.hpp"
 #include "nova/model/prompt.hpp"
 #include "nova/model/tokenizer.hpp"
 
@@ -160,7 +162,10 @@ std::string find_qwen25_tokenizer(const std::string& root) {
 std::shared_ptr<NovaLm> make_random_nova_lm(const Qwen2Config& cfg, std::shared_ptr<Tokenizer> tok,
                                             const InitOptions& init) {
   torch::manual_seed(init.seed);
-  Qwen2ForCausalLM lm(cfg);
+  Qwen2ForCausalLM lm = [&] {
+    SkipParameterInit every_parameter_is_filled_below;  // (a 3B shape spent ~70 s on init it then replaced)
+    return Qwen2ForCausalLM(cfg);
+  }();
   GeoComponents head(cfg.hidden_size);
   torch::NoGradGuard ng;
   auto fill = [&](torch::nn::Module& m) {
@@ -176,6 +181,14 @@ std::shared_ptr<NovaLm> make_random_nova_lm(const Qwen2Config& cfg, std::shared_
   fill(*lm);
   fill(*head);
   return NovaLm::from_parts(lm, head, tok, "random model");
+}
+
+void cast_decoder_in_place(NovaLm& m, DType dtype) {
+  const auto type = to_torch_dtype(dtype);
+  NOVA_ASSERT(type.has_value());
+  torch::NoGradGuard ng;
+  // One parameter at a time: its f32 storage is freed as soon as the converted copy replaces it.
+  for (auto& item : m.lm->named_parameters(true)) item.value().set_data(item.value().to(*type));
 }
 
 void write_model_dir(NovaLm& m, const std::string& dir, DType dtype) {

@@ -57,6 +57,11 @@ struct InitOptions {
 std::shared_ptr<NovaLm> make_random_nova_lm(const Qwen2Config& cfg, std::shared_ptr<Tokenizer> tokenizer,
                                             const InitOptions& init);
 
+// Converts the decoder's parameters to `dtype` one at a time (each f32 tensor freed as it is
+// replaced), so that a model written as bf16 is never held in f32 and bf16 at once: `nova model
+// init --arch llama3.2-3b` peaked at 19 GB, 12.85 of f32 plus a bf16 copy of everything.
+void cast_decoder_in_place(NovaLm& m, DType dtype);
+
 // Writes config.json, model.safetensors (weights as `dtype`), tokenizer.json and
 // geo_components.safetensors (f32) into dir.
 void write_model_dir(NovaLm& m, const std::string& dir, DType dtype = DType::F32);
