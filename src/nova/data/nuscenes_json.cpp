@@ -38,10 +38,6 @@ std::string replace_non_finite_literals(const std::string& in) {
   return out;
 }
 
-json parse_file(const std::string& path) {
-  return parse_json_strict(replace_non_finite_literals(read_text_file(path)), path);
-}
-
 void for_each_record(const std::string& path, const std::function<void(const json& record, std::size_t index)>& fn) {
   scan_json_array(path, [&](std::size_t i, const JsonSpan& span, std::string_view text) {
     fn(parse_record(text, path, span.offset), i);

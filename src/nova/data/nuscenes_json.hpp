@@ -16,12 +16,11 @@ namespace nova::nujson {
 
 using nlohmann::json;
 
-// Parses a whole file; malformed JSON or a duplicate key → "path: ..." (strict_json.hpp).
-json parse_file(const std::string& path);
 // Streams a file holding a JSON array of records (a table): fn(record, index) per element, one
 // record's tree in memory at a time, the file read in chunks (json_spans.hpp).
 void for_each_record(const std::string& path, const std::function<void(const json& record, std::size_t index)>& fn);
-// One record's text (a span of `path` starting at byte `offset`), parsed as parse_file parses.
+// One record's text (a span of `path` starting at byte `offset`), parsed strictly (strict_json.hpp:
+// malformed JSON or a duplicate key → "path: ..."), Python's bare NaN / Infinity read as null.
 json parse_record(std::string_view text, const std::string& path, std::uint64_t offset);
 
 // Where a value sits: file plus a field path such as "results.<token>[3]" or "record 12".
