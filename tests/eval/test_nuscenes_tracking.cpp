@@ -408,3 +408,75 @@ TEST(NuScenesTracking, MatchLogCountsTheBestPass) {
 
 }  // namespace
 }  // namespace nova
+
+namespace nova {
+namespace {
+
+// Every number of two class results, bit for bit (NaN equal to NaN).
+void expect_same_result(const NuClassResult& a, const NuClassResult& b) {
+  auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  EXPECT_EQ(a.gt_boxes, b.gt_boxes);
+  EXPECT_EQ(a.best_index, b.best_index);
+  EXPECT_TRUE(same(a.amota, b.amota)) << a.amota << " " << b.amota;
+  EXPECT_TRUE(same(a.amotp, b.amotp)) << a.amotp << " " << b.amotp;
+  for (size_t t = 0; t < a.curve.size(); ++t) {
+    const auto &x = a.curve[t], &y = b.curve[t];
+    for (auto [u, v] : {std::pair{x.confidence, y.confidence}, {x.motar, y.motar}, {x.mota, y.mota}, {x.motp, y.motp},
+                        {x.ids, y.ids}, {x.frag, y.frag}, {x.tid, y.tid}, {x.lgd, y.lgd}, {x.faf, y.faf}})
+      EXPECT_TRUE(same(u, v)) << "threshold " << t << ": " << u << " vs " << v;
+  }
+  EXPECT_TRUE(same(a.hota.hota, b.hota.hota));
+  EXPECT_TRUE(same(a.hota.assa, b.hota.assa));
+}
+
+// The stream keeps only scenes holding the class (the first in memory, the rest spilled): a scene
+// without any box of the class changes nothing, wherever it comes.
+TEST(NuScenesTracking, ScenesWithoutTheClassChangeNothing) {
+  auto scenes = busy_scenes();
+  NuTrackingScene no_car = scenes[1];
+  no_car.name = "no-car";
+  for (auto* frames : {&no_car.gt, &no_car.pred})
+    for (auto& f : *frames)
+      for (auto& b : f) b.name = "pedestrian";
+  // Noisy predictions, so that the curve has many distinct thresholds and the MOTP real sums.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1.2);
+  for (auto& s : scenes)
+    for (auto& f : s.pred)
+      for (auto& b : f) b.translation[0] += n(rng), b.score += 0.05 * n(rng);
+  for (auto& s : scenes) average_track_scores(s);
+  const NuClassResult plain = evaluate_tracking_class(scenes, "car");
+  EXPECT_GT(plain.amota, 0.2);
+  EXPECT_LT(plain.amota, 1.0);
+  auto padded = scenes;
+  padded.insert(padded.begin(), no_car);
+  padded.insert(padded.begin() + 2, no_car);
+  padded.push_back(no_car);
+  expect_same_result(evaluate_tracking_class(padded, "car"), plain);
+}
+
+// One scene evaluated alone (held in memory) and the same scene's metrics inside a set: a
+// scene's passes depend only on that scene, so the set's IDS and FRAG at a threshold are the sum
+// of its scenes' at that threshold.
+TEST(NuScenesTracking, StreamedPassesAddUpOverScenes) {
+  auto scenes = busy_scenes();
+  for (int t = 5; t < 10; ++t)  // one switch in scene 1, one fragment in scene 2
+    for (auto& b : scenes[1].pred[t])
+      if (b.tracking_id == "trkgt1_0") b.tracking_id = "new";
+  for (auto& b : scenes[2].pred[4]) b.translation[0] += 5;
+  const NuClassResult all = evaluate_tracking_class(scenes, "car");
+  double ids = 0, frag = 0;
+  for (const auto& s : scenes) {
+    const NuClassResult one = evaluate_tracking_class({s}, "car");
+    ids += one.best.ids;
+    frag += one.best.frag;
+  }
+  EXPECT_EQ(all.best.ids, 1);
+  EXPECT_EQ(all.best.ids, ids);
+  EXPECT_EQ(all.best.frag, frag);
+  EXPECT_GE(all.best.frag, 1);
+}
+
+}  // namespace
+}  // namespace nova

@@ -88,42 +88,6 @@ ClearMotSequenceState unspill(ScratchFile& f) {
 
 }  // namespace
 
-void ClearMotStream::ScoreRuns::add(const std::vector<double>& scores) {
-  // Merged every few thousand scores, so that the buffer's size is fixed whatever the data's.
-  constexpr std::size_t kBatch = 4096;
-  if (pending_.capacity() < kBatch) pending_.reserve(kBatch);
-  for (double s : scores) {
-    if (pending_.size() == kBatch) merge();
-    pending_.push_back(s);
-  }
-}
-
-void ClearMotStream::ScoreRuns::merge() {
-  std::sort(pending_.begin(), pending_.end(), std::greater<double>());
-  std::vector<std::pair<double, long>> merged;
-  merged.reserve(runs_.size() + pending_.size());
-  size_t a = 0, b = 0;
-  auto push = [&](double v, long n) {
-    if (!merged.empty() && merged.back().first == v) merged.back().second += n;
-    else merged.emplace_back(v, n);
-  };
-  while (a < runs_.size() || b < pending_.size()) {
-    if (b == pending_.size() || (a < runs_.size() && runs_[a].first >= pending_[b])) {
-      push(runs_[a].first, runs_[a].second);
-      ++a;
-    } else {
-      push(pending_[b++], 1);
-    }
-  }
-  runs_ = std::move(merged);
-  pending_.clear();
-}
-
-const std::vector<std::pair<double, long>>& ClearMotStream::ScoreRuns::runs() {
-  merge();
-  return runs_;
-}
-
 ClearMotStream::ClearMotStream(ClearMotOptions options, const std::string& scratch_dir)
     : opt_(options), scratch_dir_(scratch_dir) {}
 

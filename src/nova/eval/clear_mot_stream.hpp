@@ -19,6 +19,7 @@
 
 #include "nova/data/scratch_file.hpp"
 #include "nova/eval/clear_mot.hpp"
+#include "nova/eval/score_runs.hpp"
 
 namespace nova {
 
@@ -31,24 +32,12 @@ class ClearMotStream {
   ClearMotResult finish();
 
  private:
-  // TP scores as descending (score, count) runs; new scores are buffered and merged in batches.
-  class ScoreRuns {
-   public:
-    void add(const std::vector<double>& scores);
-    const std::vector<std::pair<double, long>>& runs();
-
-   private:
-    void merge();
-    std::vector<double> pending_;
-    std::vector<std::pair<double, long>> runs_;
-  };
-
   ClearMotOptions opt_;
   std::string scratch_dir_;
   std::unique_ptr<ScratchFile> spill_;
   long sequences_ = 0;
   ClearMotPassTotals first_;
-  ScoreRuns tp_scores_;
+  DescendingScoreRuns tp_scores_;  // TP scores of the unfiltered pass
   std::vector<double> scratch_scores_;
 };
 

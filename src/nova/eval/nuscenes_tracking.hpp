@@ -87,7 +87,7 @@ NuClassResult evaluate_tracking_class(const std::vector<NuTrackingScene>& scenes
                                       NuClassMatchLog* best_log = nullptr);
 
 // Replaces every prediction's score by the mean score of its tracking_id within the scene
-// (numpy's pairwise summation, as np.mean sums).
+// (summed as np.mean sums, numpy_sum.hpp).
 void average_track_scores(NuTrackingScene& scene);
 
 // Fills each track's holes between its first and last sample, as the devkit's
@@ -99,7 +99,7 @@ void interpolate_tracks(std::vector<std::vector<NuTrackingBox>>& frames, const s
 // BEV distances as sklearn's euclidean_distances computes them: sqrt(max(‖a‖² − 2a·b + ‖b‖², 0)).
 double devkit_center_distance(const NuVec3& a, const NuVec3& b);
 
-// numpy.mean: numpy's pairwise summation of all values, divided by n.
+// numpy.mean: numpy_sum of all values, divided by n.
 double numpy_mean(const std::vector<double>& v);
 
 }  // namespace nova
