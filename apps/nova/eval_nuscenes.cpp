@@ -49,7 +49,8 @@ int run_eval_nuscenes(int argc, char** argv) {
     std::fprintf(stderr, "nova eval: configs/nuscenes.yaml not found; using the paper's Base/Novel split\n");
   }
   nova::NuScenesEvalOptions o = nova::cli::nuscenes_eval_options(args);
-  o.per_scene = !args.get_flag("no-per-scene");
+  // The breakdown is shown only in report files; without one it is not computed (nor held).
+  o.per_scene = !args.get_flag("no-per-scene") && (args.has("json") || args.has("markdown") || args.has("html"));
 
   const auto t0 = std::chrono::steady_clock::now();
   const nova::NuScenesEvalResult result = nova::evaluate_nuscenes(o);

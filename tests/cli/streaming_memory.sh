@@ -2,7 +2,8 @@
 # Memory flat in the size of the data (issue 14): peak RSS (/usr/bin/time -v) of `nova track` and
 # `nova eval` on N vs 4N simulated kitti_scale scenes, and of `nova track` on one simulated
 # sequence of 10^4 vs 4·10^4 frames, grows by less than 10 % (holding the whole set, as before,
-# track grew ~0.27 MB per scene and ~1.5 MB per 1000 frames, eval ~0.3 MB per scene).
+# track grew ~0.27 MB per scene and ~1.5 MB per 1000 frames, eval ~0.3 MB per scene), and the
+# growth per scene of nuScenes track and eval.
 # Usage: streaming_memory.sh NOVA_BINARY SRC_DIR SHARED_DATA_DIR
 set -uo pipefail
 NOVA="$1"; SRC="$2"
@@ -58,10 +59,18 @@ flat "track, one sequence of 10^4 -> 4x10^4 frames" "${long[10000]}" "${long[400
 for n in 20 80; do
   "$NOVA" simulate --preset configs/sim/nuscenes.yaml --format nuscenes --seed 402 --scenes $n --out "$T/nu$n" --quiet || exit 1
   nu[$n]=$(rss "$NOVA" track --config configs/nuscenes.yaml --data "$T/nu$n" --detector sim_ov --scorer kinematic --out "$T/nures$n" --quiet)
+  nueval[$n]=$(rss "$NOVA" eval --protocol nuscenes --gt "$T/nu$n" --version v1.0-trainval --eval-set all \
+    --results "$T/nures$n/tracking_submission.json")
   samples=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['results']))" "$T/nures$n/tracking_submission.json")
   [ "$samples" -eq $(( n * 40 )) ] || { echo "FAIL: the submission of $n scenes holds $samples samples, not $(( n * 40 ))"; fail=1; }
 done
 per_scene=$(( (nu[80] - nu[20]) / 60 ))
 if [ "$per_scene" -lt 100 ]; then echo "ok   nuScenes track, 20 -> 80 scenes: peak RSS ${nu[20]} KB -> ${nu[80]} KB ($per_scene KB per scene)"
 else echo "FAIL nuScenes track, 20 -> 80 scenes: peak RSS ${nu[20]} KB -> ${nu[80]} KB ($per_scene KB per scene, limit 100)"; fail=1; fi
+# nuScenes eval builds one scene at a time (annotations and submission kept as byte spans, the
+# small tables as records) and evaluates each class as a stream; the same slope limit (holding
+# every scene, as before: ~1.4 MB per scene).
+per_scene=$(( (nueval[80] - nueval[20]) / 60 ))
+if [ "$per_scene" -lt 100 ]; then echo "ok   nuScenes eval, 20 -> 80 scenes: peak RSS ${nueval[20]} KB -> ${nueval[80]} KB ($per_scene KB per scene)"
+else echo "FAIL nuScenes eval, 20 -> 80 scenes: peak RSS ${nueval[20]} KB -> ${nueval[80]} KB ($per_scene KB per scene, limit 100)"; fail=1; fi
 exit $fail

@@ -5,6 +5,7 @@
 
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/json_spans.hpp"
 #include "nova/data/nuscenes_json.hpp"
 
 namespace nova {
@@ -54,6 +55,52 @@ void index_tokens(std::unordered_map<std::string, int>& m, const Rows& rows, con
       throw Error(dir + "/" + table + ".json: record " + std::to_string(i) + ": duplicate token '" + rows[i].token + "'");
 }
 
+NuScenesSampleAnnotation parse_sample_annotation(const json& r, const Where& w) {
+  using namespace nujson;
+  NuScenesSampleAnnotation a;
+  a.token = get_string(r, "token", w);
+  a.sample_token = get_string(r, "sample_token", w);
+  a.instance_token = get_string(r, "instance_token", w);
+  a.visibility_token = r.contains("visibility_token") ? get_string_or_empty(r, "visibility_token", w) : "";
+  a.attribute_tokens = r.contains("attribute_tokens") ? get_string_list(r, "attribute_tokens", w) : std::vector<std::string>{};
+  a.translation = get_finite_array<3>(r, "translation", w);
+  a.size = get_finite_array<3>(r, "size", w);
+  a.rotation = get_finite_array<4>(r, "rotation", w);
+  a.num_lidar_pts = static_cast<int>(get_int(r, "num_lidar_pts", w));
+  a.num_radar_pts = static_cast<int>(get_int(r, "num_radar_pts", w));
+  a.prev = get_string_or_empty(r, "prev", w);
+  a.next = get_string_or_empty(r, "next", w);
+  return a;
+}
+
+NuScenesSampleData parse_sample_data(const json& r, const Where& w) {
+  using namespace nujson;
+  NuScenesSampleData s;
+  s.token = get_string(r, "token", w);
+  s.sample_token = get_string(r, "sample_token", w);
+  s.ego_pose_token = get_string(r, "ego_pose_token", w);
+  s.calibrated_sensor_token = get_string(r, "calibrated_sensor_token", w);
+  s.timestamp = get_int(r, "timestamp", w);
+  s.fileformat = r.contains("fileformat") ? get_string_or_empty(r, "fileformat", w) : "";
+  s.is_key_frame = get_bool(r, "is_key_frame", w);
+  s.height = r.contains("height") && r["height"].is_number_integer() ? static_cast<int>(get_int(r, "height", w)) : 0;
+  s.width = r.contains("width") && r["width"].is_number_integer() ? static_cast<int>(get_int(r, "width", w)) : 0;
+  s.filename = r.contains("filename") ? get_string_or_empty(r, "filename", w) : "";
+  s.prev = r.contains("prev") ? get_string_or_empty(r, "prev", w) : "";
+  s.next = r.contains("next") ? get_string_or_empty(r, "next", w) : "";
+  return s;
+}
+
+NuScenesEgoPose parse_ego_pose(const json& r, const Where& w) {
+  using namespace nujson;
+  NuScenesEgoPose s;
+  s.token = get_string(r, "token", w);
+  s.timestamp = get_int(r, "timestamp", w);
+  s.rotation = get_finite_array<4>(r, "rotation", w);
+  s.translation = get_finite_array<3>(r, "translation", w);
+  return s;
+}
+
 }  // namespace
 
 const std::vector<std::string>& nuscenes_table_names() {
@@ -95,22 +142,7 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.scene_token = get_string(r, "scene_token", w);
     return s;
   });
-  db.sample_annotation = read_table<NuScenesSampleAnnotation>(dir, "sample_annotation", wanted("sample_annotation"), [](const json& r, const Where& w) {
-    NuScenesSampleAnnotation a;
-    a.token = get_string(r, "token", w);
-    a.sample_token = get_string(r, "sample_token", w);
-    a.instance_token = get_string(r, "instance_token", w);
-    a.visibility_token = r.contains("visibility_token") ? get_string_or_empty(r, "visibility_token", w) : "";
-    a.attribute_tokens = r.contains("attribute_tokens") ? get_string_list(r, "attribute_tokens", w) : std::vector<std::string>{};
-    a.translation = get_finite_array<3>(r, "translation", w);
-    a.size = get_finite_array<3>(r, "size", w);
-    a.rotation = get_finite_array<4>(r, "rotation", w);
-    a.num_lidar_pts = static_cast<int>(get_int(r, "num_lidar_pts", w));
-    a.num_radar_pts = static_cast<int>(get_int(r, "num_radar_pts", w));
-    a.prev = get_string_or_empty(r, "prev", w);
-    a.next = get_string_or_empty(r, "next", w);
-    return a;
-  });
+  db.sample_annotation = read_table<NuScenesSampleAnnotation>(dir, "sample_annotation", wanted("sample_annotation"), parse_sample_annotation);
   db.instance = read_table<NuScenesInstance>(dir, "instance", wanted("instance"), [](const json& r, const Where& w) {
     NuScenesInstance s;
     s.token = get_string(r, "token", w);
@@ -127,30 +159,8 @@ NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::
     s.description = r.contains("description") ? get_string_or_empty(r, "description", w) : "";
     return s;
   });
-  db.sample_data = read_table<NuScenesSampleData>(dir, "sample_data", wanted("sample_data"), [](const json& r, const Where& w) {
-    NuScenesSampleData s;
-    s.token = get_string(r, "token", w);
-    s.sample_token = get_string(r, "sample_token", w);
-    s.ego_pose_token = get_string(r, "ego_pose_token", w);
-    s.calibrated_sensor_token = get_string(r, "calibrated_sensor_token", w);
-    s.timestamp = get_int(r, "timestamp", w);
-    s.fileformat = r.contains("fileformat") ? get_string_or_empty(r, "fileformat", w) : "";
-    s.is_key_frame = get_bool(r, "is_key_frame", w);
-    s.height = r.contains("height") && r["height"].is_number_integer() ? static_cast<int>(get_int(r, "height", w)) : 0;
-    s.width = r.contains("width") && r["width"].is_number_integer() ? static_cast<int>(get_int(r, "width", w)) : 0;
-    s.filename = r.contains("filename") ? get_string_or_empty(r, "filename", w) : "";
-    s.prev = r.contains("prev") ? get_string_or_empty(r, "prev", w) : "";
-    s.next = r.contains("next") ? get_string_or_empty(r, "next", w) : "";
-    return s;
-  });
-  db.ego_pose = read_table<NuScenesEgoPose>(dir, "ego_pose", wanted("ego_pose"), [](const json& r, const Where& w) {
-    NuScenesEgoPose s;
-    s.token = get_string(r, "token", w);
-    s.timestamp = get_int(r, "timestamp", w);
-    s.rotation = get_finite_array<4>(r, "rotation", w);
-    s.translation = get_finite_array<3>(r, "translation", w);
-    return s;
-  });
+  db.sample_data = read_table<NuScenesSampleData>(dir, "sample_data", wanted("sample_data"), parse_sample_data);
+  db.ego_pose = read_table<NuScenesEgoPose>(dir, "ego_pose", wanted("ego_pose"), parse_ego_pose);
   db.calibrated_sensor = read_table<NuScenesCalibratedSensor>(dir, "calibrated_sensor", wanted("calibrated_sensor"), [](const json& r, const Where& w) {
     NuScenesCalibratedSensor s;
     s.token = get_string(r, "token", w);
@@ -337,6 +347,75 @@ const NuScenesEgoPose& NuScenesIndex::lidar_top_pose(const std::string& sample_t
   if (it == lidar_sd_of_sample_.end())
     throw Error(dir_ + "/sample_data.json: sample '" + sample_token + "' has no LIDAR_TOP key frame");
   return ego_pose(db_.sample_data[it->second].ego_pose_token);
+}
+
+namespace {
+
+std::string table_path(const std::string& dataroot, const std::string& version, const std::string& table) {
+  const std::string path = (fs::path(dataroot) / version / (table + ".json")).string();
+  if (!fs::exists(path)) throw Error(path + ": missing nuScenes table '" + table + "'");
+  return path;
+}
+
+template <typename Row, typename Fn, typename Parse>
+void scan_table(const std::string& path, Parse parse, const Fn& fn) {
+  scan_json_array(path, [&](std::size_t i, const JsonSpan& span, std::string_view text) {
+    fn(i, span, parse(nujson::parse_record(text, path, span.offset), Where{path, "record " + std::to_string(i)}));
+  });
+}
+
+}  // namespace
+
+void scan_nuscenes_sample_annotations(
+    const std::string& dataroot, const std::string& version,
+    const std::function<void(std::size_t, const JsonSpan&, const NuScenesSampleAnnotation&)>& fn) {
+  scan_table<NuScenesSampleAnnotation>(table_path(dataroot, version, "sample_annotation"), parse_sample_annotation, fn);
+}
+
+std::vector<NuScenesSampleAnnotation> read_nuscenes_sample_annotations(const std::string& dataroot, const std::string& version,
+                                                                      std::size_t first_record, std::size_t count,
+                                                                      const JsonSpan& span) {
+  const std::string path = (fs::path(dataroot) / version / "sample_annotation.json").string();
+  const std::string text = read_span(path, span);
+  // The records of the run, split at their outer braces (the scan checked the brackets, commas
+  // and strings between them; a file changed since is caught by the count or the strict parse).
+  std::vector<NuScenesSampleAnnotation> out;
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < text.size() && out.size() < count; ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (depth++ == 0) start = i;
+    } else if ((c == '}' || c == ']') && --depth == 0) {
+      const std::size_t record = first_record + out.size();
+      out.push_back(parse_sample_annotation(
+          nujson::parse_record(std::string_view(text).substr(start, i + 1 - start), path, span.offset + start),
+          Where{path, "record " + std::to_string(record)}));
+    }
+  }
+  if (out.size() != count) throw Error(path + ": the file changed while it was read (records " + std::to_string(first_record) + "+)");
+  return out;
+}
+
+void scan_nuscenes_sample_data(const std::string& dataroot, const std::string& version,
+                               const std::function<void(const NuScenesSampleData&)>& fn) {
+  scan_table<NuScenesSampleData>(table_path(dataroot, version, "sample_data"), parse_sample_data,
+                                 [&](std::size_t, const JsonSpan&, const NuScenesSampleData& r) { fn(r); });
+}
+
+void scan_nuscenes_ego_poses(const std::string& dataroot, const std::string& version,
+                             const std::function<void(const NuScenesEgoPose&)>& fn) {
+  scan_table<NuScenesEgoPose>(table_path(dataroot, version, "ego_pose"), parse_ego_pose,
+                              [&](std::size_t, const JsonSpan&, const NuScenesEgoPose& r) { fn(r); });
 }
 
 }  // namespace nova

@@ -5,10 +5,14 @@
 // written here also loads in Python. All coordinates are in the global frame [m]; sizes are
 // w, l, h [m]; rotations are w, x, y, z unit quaternions; timestamps are µs.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include "nova/data/json_spans.hpp"
 
 namespace nova {
 
@@ -151,6 +155,23 @@ class NuScenesIndex {
 NuScenesDatabase read_nuscenes_database(const std::string& dataroot, const std::string& version,
                                         const std::vector<std::string>& tables = {});
 const std::vector<std::string>& nuscenes_table_names();  // the 13 tables of NuScenesDatabase
+
+// The large tables scanned record by record, each record parsed and checked as
+// read_nuscenes_database does, for readers that keep less than every record (`nova eval` keeps
+// each annotation's byte span and reads a scene's annotations when it evaluates that scene).
+void scan_nuscenes_sample_annotations(
+    const std::string& dataroot, const std::string& version,
+    const std::function<void(std::size_t record, const JsonSpan& span, const NuScenesSampleAnnotation& annotation)>& fn);
+// `count` consecutive annotations scanned earlier, from record `first_record` on, read again from
+// the span that covers them all (first record's first byte to the last one's last; errors name
+// the record).
+std::vector<NuScenesSampleAnnotation> read_nuscenes_sample_annotations(const std::string& dataroot, const std::string& version,
+                                                                      std::size_t first_record, std::size_t count,
+                                                                      const JsonSpan& span);
+void scan_nuscenes_sample_data(const std::string& dataroot, const std::string& version,
+                               const std::function<void(const NuScenesSampleData&)>& fn);
+void scan_nuscenes_ego_poses(const std::string& dataroot, const std::string& version,
+                             const std::function<void(const NuScenesEgoPose&)>& fn);
 
 // Writes DATAROOT/<version>/*.json (folders created). Each table is serialized in memory
 // first and written atomically.

@@ -82,7 +82,7 @@ class NuScenesSource : public SequenceSource {
     // Open vocabulary: any detection_name is a label (canonicalised by the preset; labels in no
     // list are "Unlisted" and prompt as Unknown). Everything else is validated as the devkit does.
     const std::set<std::string> any_name;
-    dets_ = std::make_unique<NuScenesDetectionIndex>(detection_file(dataroot, o.detector), &any_name);
+    dets_ = std::make_unique<NuScenesResultIndex>(detection_file(dataroot, o.detector), NuScenesResultKind::Detection, &any_name);
     for (const auto& [token, span] : dets_->samples())
       if (!index_->has_sample(token))
         throw Error(dets_->path() + ": results." + token + ": sample token not in " + vdir_ + "/sample.json");
@@ -156,7 +156,7 @@ class NuScenesSource : public SequenceSource {
   std::string vdir_;
   NuScenesDatabase db_;
   std::unique_ptr<NuScenesIndex> index_;  // refers to db_
-  std::unique_ptr<NuScenesDetectionIndex> dets_;
+  std::unique_ptr<NuScenesResultIndex> dets_;
   std::vector<SceneSamples> scenes_;
 };
 

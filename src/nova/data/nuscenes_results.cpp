@@ -39,7 +39,7 @@ const std::vector<std::string>& nuscenes_attribute_names() {
 
 namespace {
 
-enum class Kind { Detection, Tracking };
+using Kind = NuScenesResultKind;
 
 std::array<double, 2> read_velocity(const json& obj, const Where& w) {
   const json& v = nujson::member(obj, "velocity", w);
@@ -185,18 +185,25 @@ static const std::set<std::string>& detection_name_set() {
   return names;
 }
 
-NuScenesDetectionIndex::NuScenesDetectionIndex(const std::string& path, const std::set<std::string>* allowed_names)
-    : path_(path), allowed_(allowed_names ? *allowed_names : detection_name_set()) {
-  scan_results(path, Kind::Detection, allowed_, [&](const std::string& token, const JsonSpan& span, std::vector<NuScenesBox>) {
+static const std::set<std::string>& tracking_name_set() {
+  static const std::set<std::string> names(nuscenes_tracking_names().begin(), nuscenes_tracking_names().end());
+  return names;
+}
+
+NuScenesResultIndex::NuScenesResultIndex(const std::string& path, NuScenesResultKind kind, const std::set<std::string>* allowed_names)
+    : path_(path),
+      kind_(kind),
+      allowed_(allowed_names ? *allowed_names : kind == Kind::Detection ? detection_name_set() : tracking_name_set()) {
+  scan_results(path, kind_, allowed_, [&](const std::string& token, const JsonSpan& span, std::vector<NuScenesBox>) {
     spans_.emplace(token, span);
   });
 }
 
-std::vector<NuScenesBox> NuScenesDetectionIndex::boxes(const std::string& token) const {
+std::vector<NuScenesBox> NuScenesResultIndex::boxes(const std::string& token) const {
   auto it = spans_.find(token);
   NOVA_ASSERT(it != spans_.end());
   const std::string text = read_span(path_, it->second);
-  return sample_boxes(nujson::parse_record(text, path_, it->second.offset), token, path_, Kind::Detection, allowed_);
+  return sample_boxes(nujson::parse_record(text, path_, it->second.offset), token, path_, kind_, allowed_);
 }
 
 NuScenesResults read_nuscenes_detections(const std::string& path, const std::set<std::string>* allowed_names) {
@@ -205,10 +212,7 @@ NuScenesResults read_nuscenes_detections(const std::string& path, const std::set
 
 void write_nuscenes_detections(const std::string& path, const NuScenesResults& r) { write_results(path, r, Kind::Detection); }
 
-NuScenesResults read_nuscenes_tracking(const std::string& path) {
-  static const std::set<std::string> names(nuscenes_tracking_names().begin(), nuscenes_tracking_names().end());
-  return read_results(path, Kind::Tracking, names);
-}
+NuScenesResults read_nuscenes_tracking(const std::string& path) { return read_results(path, Kind::Tracking, tracking_name_set()); }
 
 void write_nuscenes_tracking(const std::string& path, const NuScenesResults& r) { write_results(path, r, Kind::Tracking); }
 

@@ -54,13 +54,16 @@ constexpr int kNuScenesMaxBoxesPerSample = 500;
 NuScenesResults read_nuscenes_detections(const std::string& path, const std::set<std::string>* allowed_names = nullptr);
 void write_nuscenes_detections(const std::string& path, const NuScenesResults& r);
 
-// A detection-results file indexed by sample token: every box is validated once when the index
-// is built (errors as read_nuscenes_detections), but only each sample's byte span is kept
-// (json_spans.hpp); boxes(token) reads that sample again. So `nova track` holds one scene's
-// detections, not the file's.
-class NuScenesDetectionIndex {
+enum class NuScenesResultKind { Detection, Tracking };
+
+// A result file indexed by sample token: every box is validated once when the index is built
+// (errors as read_nuscenes_detections / read_nuscenes_tracking), but only each sample's byte span
+// is kept (json_spans.hpp); boxes(token) reads that sample again. So `nova track` holds one
+// scene's detections and `nova eval` one scene's tracks, not the file's.
+class NuScenesResultIndex {
  public:
-  explicit NuScenesDetectionIndex(const std::string& path, const std::set<std::string>* allowed_names = nullptr);
+  // `allowed_names`: as read_nuscenes_detections takes it (nullptr = the kind's own class list).
+  NuScenesResultIndex(const std::string& path, NuScenesResultKind kind, const std::set<std::string>* allowed_names = nullptr);
   const std::string& path() const { return path_; }
   bool has(const std::string& token) const { return spans_.count(token) != 0; }
   const std::unordered_map<std::string, JsonSpan>& samples() const { return spans_; }
@@ -68,6 +71,7 @@ class NuScenesDetectionIndex {
 
  private:
   std::string path_;
+  NuScenesResultKind kind_;
   std::set<std::string> allowed_;
   std::unordered_map<std::string, JsonSpan> spans_;
 };

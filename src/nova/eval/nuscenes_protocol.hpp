@@ -25,6 +25,7 @@ struct NuScenesEvalOptions {
   std::vector<std::string> scenes;  // explicit scene names; empty = the built-in list of eval_set
   std::string results_path;         // tracking submission JSON
   bool per_scene = true;            // also evaluate every scene on its own (report breakdown)
+                                    // `nova eval` sets it only when a report file shows it
 };
 
 struct NuScenesBoxCounts {
@@ -36,16 +37,19 @@ struct NuScenesEvalResult {
   std::vector<std::string> scene_names;
   long num_samples = 0;
   NuScenesBoxCounts gt_counts, pred_counts;
-  // Per scene: the classes with GT in that scene, evaluated on that scene alone.
+  // Per scene: the classes with GT in that scene, evaluated on that scene alone (their curves and
+  // per-α HOTA vectors left empty: a report row does not show them).
   std::vector<std::pair<std::string, std::vector<NuClassResult>>> per_scene;
 };
 
-// Throws nova::Error (file and field named) on a bad database, submission or split.
+// Throws nova::Error (file and field named) on a bad database, submission or split. Memory: one
+// scene's boxes, the tables' small records and one byte span per annotation and sample.
 NuScenesEvalResult evaluate_nuscenes(const NuScenesEvalOptions& options,
                                      const NuScenesTrackingConfig& config = tracking_nips_2019_config());
 
-// Scenes ready for evaluate_tracking_class (filtered, scores averaged, interpolated); the
-// building block evaluate_nuscenes uses, exposed for tests and the per-scene breakdown.
+// Every scene ready for evaluate_tracking_class (filtered, scores averaged, interpolated), held
+// at once (nova viz). evaluate_nuscenes builds the same scenes one at a time
+// (nuscenes_eval_scenes.hpp) and evaluates them as a stream (nuscenes_class_stream.hpp).
 std::vector<NuTrackingScene> load_nuscenes_tracking_scenes(const NuScenesEvalOptions& options,
                                                            const NuScenesTrackingConfig& config,
                                                            NuScenesEvalResult* counts = nullptr);
