@@ -191,3 +191,68 @@ TEST(V2xDataset, ErrorsNameFileAndField) {
     }
   }
 }
+
+// The dataset a sequence at a time (DatasetFormat::open, result_sink; issue 14): the source hands
+// out what read() reads, and the sink writes the bytes write_results writes, only at commit.
+TEST(V2xDataset, StreamedSourceAndSinkEqualTheWholeSetPath) {
+  TempDir d("stream");
+  write_sample(d);
+  DatasetPreset preset;
+  preset.split = v2x_split();
+  DatasetReadOptions o;
+  o.detector = "det";
+  auto format = make_dataset_format("v2x");
+  const auto whole = format->read(d.path.string(), preset, o);
+  auto source = format->open(d.path.string(), preset, o);
+  ASSERT_EQ(source->size(), whole.size());
+  for (size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(source->name(i), whole[i].name);
+    EXPECT_EQ(source->num_frames(i), whole[i].num_frames);
+    const Sequence s = source->read(i);
+    ASSERT_EQ(s.frames.size(), whole[i].frames.size());
+    for (size_t t = 0; t < s.frames.size(); ++t) {
+      ASSERT_EQ(s.frames[t].detections.size(), whole[i].frames[t].detections.size());
+      for (size_t k = 0; k < s.frames[t].detections.size(); ++k) {
+        EXPECT_EQ(s.frames[t].detections[k].box, whole[i].frames[t].detections[k].box);
+        EXPECT_EQ(s.frames[t].detections[k].label, whole[i].frames[t].detections[k].label);
+      }
+      ASSERT_EQ(s.gt[t].size(), whole[i].gt[t].size());
+      for (size_t k = 0; k < s.gt[t].size(); ++k) EXPECT_EQ(s.gt[t][k].track_id, whole[i].gt[t][k].track_id);
+    }
+  }
+
+  std::vector<SequenceResult> results(2);
+  results[0].name = "0000";
+  results[0].frames.resize(1);
+  results[1].name = "0001";
+  results[1].frames.resize(1);  // one frame short: the last gets an empty file, as write_results does
+  TrackedObject obj;
+  obj.track_id = 7;
+  obj.det.box = {1, 2, 3, 4, 5, 6, 0.5};
+  obj.det.score = 0.25;
+  obj.det.label = "car";
+  results[0].frames[0].push_back(obj);
+  results[1].frames[0].push_back(obj);
+  format->write_results((d.path / "whole").string(), d.path.string(), results);
+  {
+    auto sink = format->result_sink((d.path / "streamed").string(), d.path.string());
+    for (const auto& r : results) sink->write(r);
+    EXPECT_FALSE(fs::exists(d.path / "streamed" / "0000"));  // nothing appears before commit
+    sink->commit();
+  }
+  for (const char* rel : {"0000/000003.json", "0001/000009.json", "0001/000010.json"})
+    EXPECT_EQ(read_text_file((d.path / "streamed" / rel).string()), read_text_file((d.path / "whole" / rel).string())) << rel;
+  EXPECT_EQ(read_text_file((d.path / "streamed" / "0001" / "000010.json").string()), "[]\n");
+
+  // More result frames than the sequence has is an error naming data_info.json.
+  auto sink = format->result_sink((d.path / "bad").string(), d.path.string());
+  sink->begin_sequence("0000");
+  sink->add_frame({obj});
+  std::string error;
+  try {
+    sink->add_frame({obj});
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("data_info.json: sequence 0000 has 1 frames"), std::string::npos) << error;
+}

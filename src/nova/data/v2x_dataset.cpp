@@ -311,7 +311,7 @@ std::map<std::string, std::vector<V2xFrameInfo>> group_frames(const std::vector<
 
 }  // namespace
 
-std::vector<V2xSequence> read_v2x_dataset(const std::string& dir, const ClassSplit& split, const DatasetReadOptions& o) {
+std::vector<V2xSequenceFiles> index_v2x_dataset(const std::string& dir, const DatasetReadOptions& o) {
   const fs::path side(v2x_vehicle_side_dir(dir));
   const std::string info_path = (side / "data_info.json").string();
   const auto info = read_v2x_data_info(info_path);
@@ -325,41 +325,119 @@ std::vector<V2xSequence> read_v2x_dataset(const std::string& dir, const ClassSpl
     throw Error(info_path + ": no detections folder " + det_dir.string() +
                 (known.empty() ? "" : " (detectors present: " + known + ")"));
   }
-  std::vector<V2xSequence> out;
+  std::vector<V2xSequenceFiles> out;
   for (auto& [id, frames] : group_frames(info)) {
-    V2xSequence vs;
-    vs.frames = frames;
-    Sequence& s = vs.sequence;
-    s.name = id;
-    s.num_frames = static_cast<int>(frames.size());
-    s.frames.resize(frames.size());
-    bool has_labels = o.load_labels;
-    std::vector<std::string> label_paths(frames.size());
-    for (size_t t = 0; t < frames.size(); ++t) {
-      const std::string rel = frames[t].label_lidar_std_path.empty() ? "label/lidar/" + frames[t].frame_id + ".json"
-                                                                     : frames[t].label_lidar_std_path;
+    V2xSequenceFiles f;
+    f.info_path = info_path;
+    f.sequence_id = id;
+    f.frames = frames;
+    f.has_labels = o.load_labels;
+    for (const auto& fr : frames) {
+      const std::string rel = fr.label_lidar_std_path.empty() ? "label/lidar/" + fr.frame_id + ".json" : fr.label_lidar_std_path;
       fs::path p = side / rel;
       if (!fs::exists(p) && fs::exists(side.parent_path() / rel)) p = side.parent_path() / rel;
-      label_paths[t] = p.string();
+      f.label_paths.push_back(p.string());
       if (!fs::exists(p)) {
-        if (o.require_labels) throw Error(info_path + ": frame " + frames[t].frame_id + ": missing label file " + p.string());
-        has_labels = false;
+        if (o.require_labels) throw Error(info_path + ": frame " + fr.frame_id + ": missing label file " + p.string());
+        f.has_labels = false;
       }
+      const fs::path dp = det_dir / (fr.frame_id + ".json");
+      if (!fs::exists(dp)) throw Error(info_path + ": frame " + fr.frame_id + ": missing detection file " + dp.string());
+      f.detection_paths.push_back(dp.string());
     }
-    if (has_labels) s.gt.resize(frames.size());
-    std::map<std::string, int> named_ids;
-    for (size_t t = 0; t < frames.size(); ++t) {
-      s.frames[t].index = static_cast<int>(t);
-      const fs::path dp = det_dir / (frames[t].frame_id + ".json");
-      if (!fs::exists(dp)) throw Error(info_path + ": frame " + frames[t].frame_id + ": missing detection file " + dp.string());
-      s.frames[t].detections = read_v2x_detections(dp.string(), split, static_cast<int>(t));
-      if (has_labels) s.gt[t] = read_v2x_labels(label_paths[t], split, static_cast<int>(t), named_ids);
-    }
-    s.has_gt = has_labels;
-    out.push_back(std::move(vs));
+    out.push_back(std::move(f));
   }
   return out;
 }
+
+V2xSequence read_v2x_sequence(const V2xSequenceFiles& f, const ClassSplit& split) {
+  V2xSequence vs;
+  vs.frames = f.frames;
+  Sequence& s = vs.sequence;
+  s.name = f.sequence_id;
+  s.num_frames = static_cast<int>(f.frames.size());
+  s.frames.resize(f.frames.size());
+  if (f.has_labels) s.gt.resize(f.frames.size());
+  std::map<std::string, int> named_ids;
+  for (size_t t = 0; t < f.frames.size(); ++t) {
+    s.frames[t].index = static_cast<int>(t);
+    s.frames[t].detections = read_v2x_detections(f.detection_paths[t], split, static_cast<int>(t));
+    if (f.has_labels) s.gt[t] = read_v2x_labels(f.label_paths[t], split, static_cast<int>(t), named_ids);
+  }
+  s.has_gt = f.has_labels;
+  return vs;
+}
+
+std::vector<V2xSequence> read_v2x_dataset(const std::string& dir, const ClassSplit& split, const DatasetReadOptions& o) {
+  std::vector<V2xSequence> out;
+  for (const auto& f : index_v2x_dataset(dir, o)) out.push_back(read_v2x_sequence(f, split));
+  return out;
+}
+
+namespace {
+
+// The dataset a sequence at a time: every file is found and read once when opened (so that bad
+// input is one line of error before anything is tracked), and read again when its sequence is
+// asked for. In memory: data_info.json's records and one sequence.
+class V2xSequenceSource : public SequenceSource {
+ public:
+  V2xSequenceSource(const std::string& dir, const ClassSplit& split, const DatasetReadOptions& o)
+      : split_(split), files_(index_v2x_dataset(dir, o)) {
+    for (const auto& f : files_) read_v2x_sequence(f, split_);  // checked, then dropped
+  }
+  std::size_t size() const override { return files_.size(); }
+  const std::string& name(std::size_t i) const override { return files_.at(i).sequence_id; }
+  long num_frames(std::size_t i) const override { return static_cast<long>(files_.at(i).frames.size()); }
+  Sequence read(std::size_t i) override { return read_v2x_sequence(files_.at(i), split_).sequence; }
+
+ private:
+  ClassSplit split_;
+  std::vector<V2xSequenceFiles> files_;
+};
+
+// Results written as each sequence ends (OUT/<sequence_id>/<frame_id>.json) into a staged
+// folder, the same bytes write_results writes; commit() makes them appear at once.
+class V2xResultSink : public ResultSink {
+ public:
+  V2xResultSink(const std::string& out_dir, const std::string& data_dir)
+      : folder_(out_dir),
+        info_path_((fs::path(v2x_vehicle_side_dir(data_dir)) / "data_info.json").string()),
+        by_seq_(group_frames(read_v2x_data_info(info_path_))) {}
+  void begin_sequence(const std::string& name) override {
+    auto it = by_seq_.find(name);
+    if (it == by_seq_.end()) throw Error(info_path_ + ": no sequence '" + name + "' for the results");
+    require_file_name(name, "results: sequence id");
+    name_ = name;
+    frames_ = &it->second;
+    frame_ = 0;
+  }
+  void add_frame(const std::vector<TrackedObject>& objects) override {
+    if (frame_ >= frames_->size())
+      throw Error(info_path_ + ": sequence " + name_ + " has " + std::to_string(frames_->size()) +
+                  " frames, results have more");
+    write(objects);
+  }
+  void end_sequence() override {
+    static const std::vector<TrackedObject> none;
+    while (frame_ < frames_->size()) write(none);  // frames without results: empty files, as write_results
+  }
+  void commit() override { folder_.commit(); }
+  std::string scratch_dir() const override { return folder_.staging_dir(); }
+
+ private:
+  void write(const std::vector<TrackedObject>& objects) {
+    const std::string& fid = (*frames_)[frame_++].frame_id;
+    require_file_name(fid, "results: frame id");
+    folder_.write_file((fs::path(name_) / (fid + ".json")).string(), format_v2x_results(objects, fid));
+  }
+  StagedOutputFolder folder_;
+  std::string info_path_, name_;
+  std::map<std::string, std::vector<V2xFrameInfo>> by_seq_;
+  const std::vector<V2xFrameInfo>* frames_ = nullptr;
+  std::size_t frame_ = 0;
+};
+
+}  // namespace
 
 namespace {
 
@@ -395,6 +473,15 @@ class V2xFormat : public DatasetFormat {
       }
     }
     write_folder_atomic(out_dir, files);  // all sequences or none
+  }
+
+  std::unique_ptr<SequenceSource> open(const std::string& dir, const DatasetPreset& preset,
+                                       const DatasetReadOptions& o) override {
+    return std::make_unique<V2xSequenceSource>(dir, preset.split, o);
+  }
+
+  std::unique_ptr<ResultSink> result_sink(const std::string& out_dir, const std::string& data_dir) override {
+    return std::make_unique<V2xResultSink>(out_dir, data_dir);
   }
 };
 

@@ -60,6 +60,18 @@ std::string format_v2x_results(const std::vector<TrackedObject>& objects, const 
 // Where vehicle-side/ is for a user-given DIR (DIR/vehicle-side or DIR itself).
 std::string v2x_vehicle_side_dir(const std::string& dir);
 
+// One sequence's files, found (every detection file must exist; labels where all exist, or an
+// error with options.require_labels) but not read.
+struct V2xSequenceFiles {
+  std::string info_path;  // data_info.json, for messages
+  std::string sequence_id;
+  std::vector<V2xFrameInfo> frames;  // in sequence order
+  std::vector<std::string> detection_paths, label_paths;  // per frame
+  bool has_labels = false;
+};
+std::vector<V2xSequenceFiles> index_v2x_dataset(const std::string& dir, const DatasetReadOptions& options);
+V2xSequence read_v2x_sequence(const V2xSequenceFiles& files, const ClassSplit& split);
+
 // Reads every sequence (detections of `detector` when that folder exists or is required).
 std::vector<V2xSequence> read_v2x_dataset(const std::string& dir, const ClassSplit& split,
                                           const DatasetReadOptions& options);
