@@ -106,18 +106,25 @@ int run_v2x(int argc, char** argv) {
   nova::LidarEvalOptions opt;
   opt.iou_threshold = args.get_double("iou");
   if (!(opt.iou_threshold > 0 && opt.iou_threshold <= 1)) throw nova::Error("--iou must lie in (0, 1]");
-  opt.per_sequence = !args.get_flag("no-per-sequence");
+  opt.per_sequence = !args.get_flag("no-per-sequence") && (args.has("json") || args.has("markdown") || args.has("html"));
   opt.summation = summation_of(args.get("score-sum"));
-  const auto gt = nova::cli::read_v2x_ground_truth(args.get("gt"), preset.split);
+  // A sequence at a time (issue 14): its labels and results are read, evaluated and dropped.
+  // Nothing is printed before the last sequence is read, so bad input is the only line of output.
+  const auto gt_files = nova::cli::index_v2x_ground_truth(args.get("gt"));
   std::vector<std::string> notes;
   if (!fs::is_directory(args.get("results"))) throw nova::Error(args.get("results") + ": results folder not found");
-  const auto results = nova::cli::read_v2x_results(args.get("results"), gt, preset.split, notes);
+  nova::LidarEvalStream stream(preset.split.classes(), opt);
+  std::vector<std::string> names;
+  for (const auto& f : gt_files) {
+    const nova::V2xSequence gt = nova::cli::read_v2x_ground_truth_sequence(f, preset.split);
+    const nova::SequenceResult results = nova::cli::read_v2x_result_sequence(args.get("results"), gt, preset.split, notes);
+    stream.add(gt.sequence, &results);
+    names.push_back(f.name);
+  }
   std::fprintf(stderr, "nova eval: protocol v2x, gt %s, results %s, config %s, iou %g\n", args.get("gt").c_str(),
                args.get("results").c_str(), preset.path.c_str(), opt.iou_threshold);
-  std::vector<nova::Sequence> gt_seqs;
-  for (const auto& g : gt) gt_seqs.push_back(g.sequence);
-  const auto evs = nova::evaluate_lidar_protocol(gt_seqs, results, preset.split.classes(), opt);
-  nova::EvalReport rep = nova::lidar_protocol_report("v2x", gt_seqs, evs, preset.split, opt);
+  const auto evs = stream.finish();
+  nova::EvalReport rep = nova::lidar_protocol_report("v2x", names, evs, preset.split, opt);
   rep.settings.emplace_back("gt", args.get("gt"));
   rep.settings.emplace_back("results", args.get("results"));
   rep.notes.insert(rep.notes.end(), notes.begin(), notes.end());

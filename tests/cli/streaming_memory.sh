@@ -73,4 +73,19 @@ else echo "FAIL nuScenes track, 20 -> 80 scenes: peak RSS ${nu[20]} KB -> ${nu[8
 per_scene=$(( (nueval[80] - nueval[20]) / 60 ))
 if [ "$per_scene" -lt 100 ]; then echo "ok   nuScenes eval, 20 -> 80 scenes: peak RSS ${nueval[20]} KB -> ${nueval[80]} KB ($per_scene KB per scene)"
 else echo "FAIL nuScenes eval, 20 -> 80 scenes: peak RSS ${nueval[20]} KB -> ${nueval[80]} KB ($per_scene KB per scene, limit 100)"; fail=1; fi
+# V2X-Seq-SPD layout: track and eval read, track or evaluate, and write one sequence at a time;
+# what they keep is data_info.json's records (one per frame). Slope limit as above (holding every
+# sequence, as before: ~2 MB per 100-frame scene).
+for n in 10 40; do
+  "$NOVA" simulate --preset configs/sim/v2x.yaml --format v2x --seed 402 --scenes $n --out "$T/v2x$n" --quiet || exit 1
+  v2xtrack[$n]=$(rss "$NOVA" track --config configs/v2x.yaml --data "$T/v2x$n" --detector sim_ov --scorer kinematic --out "$T/v2xres$n" --quiet)
+  [ "$(ls "$T/v2xres$n" | wc -l)" -eq $n ] || { echo "FAIL: v2x track wrote $(ls "$T/v2xres$n" | wc -l) of $n sequences"; fail=1; }
+  v2xeval[$n]=$(rss "$NOVA" eval --protocol v2x --config configs/v2x.yaml --gt "$T/v2x$n" --results "$T/v2xres$n")
+done
+for what in track eval; do
+  declare -n kb="v2x$what"
+  per_scene=$(( (kb[40] - kb[10]) / 30 ))
+  if [ "$per_scene" -lt 100 ]; then echo "ok   V2X $what, 10 -> 40 scenes: peak RSS ${kb[10]} KB -> ${kb[40]} KB ($per_scene KB per scene)"
+  else echo "FAIL V2X $what, 10 -> 40 scenes: peak RSS ${kb[10]} KB -> ${kb[40]} KB ($per_scene KB per scene, limit 100)"; fail=1; fi
+done
 exit $fail

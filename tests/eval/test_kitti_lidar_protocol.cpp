@@ -75,7 +75,7 @@ TEST(LidarProtocol, MissedPedestrianIsAnFnAndClassesStaySeparate) {
   EXPECT_EQ(evs[1].result.best.fn, 10);
   EXPECT_DOUBLE_EQ(evs[1].result.samota, 0.0);
   EXPECT_EQ(evs[2].num_predictions, 1);
-  const EvalReport rep = lidar_protocol_report("v2x", {s}, evs, kSplit, {});
+  const EvalReport rep = lidar_protocol_report("v2x", {s.name}, evs, kSplit, {});
   ASSERT_EQ(rep.aggregates.size(), 2u);  // Base and All (no Novel class evaluated)
   EXPECT_EQ(rep.aggregates[0].name, "Base");
   EXPECT_DOUBLE_EQ(rep.aggregates[0].value("FN"), 1 + 10 + 0);

@@ -12,6 +12,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/output_folder.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/data/json_spans.hpp"
 #include "nova/data/strict_json.hpp"
 
 namespace nova {
@@ -134,20 +135,21 @@ const json& array_doc(const json& doc, const Where& w) {
 }  // namespace
 
 std::vector<V2xFrameInfo> read_v2x_data_info(const std::string& path) {
-  const json doc = parse_file(path);
+  // Record by record (json_spans.hpp): the file's JSON tree (~7x the file, one record per frame of
+  // the dataset) is never built.
   const Where root{path, ""};
-  const json& arr = array_doc(doc, root);
   std::vector<V2xFrameInfo> out;
-  for (size_t i = 0; i < arr.size(); ++i) {
+  scan_json_array(path, [&](std::size_t i, const JsonSpan& span, std::string_view record) {
     const Where w = root.at(i);
+    const json rec = parse_json_strict(record, path, span.offset);
     V2xFrameInfo f;
-    f.frame_id = text(member(arr[i], "frame_id", w), w.at("frame_id"));
-    f.sequence_id = text(member(arr[i], "sequence_id", w), w.at("sequence_id"));
+    f.frame_id = text(member(rec, "frame_id", w), w.at("frame_id"));
+    f.sequence_id = text(member(rec, "sequence_id", w), w.at("sequence_id"));
     if (f.frame_id.empty() || f.frame_id.find('/') != std::string::npos) w.at("frame_id").fail("not a plain id");
     if (f.sequence_id.empty() || f.sequence_id.find('/') != std::string::npos)
       w.at("sequence_id").fail("not a plain id");
     const Where wt = w.at("pointcloud_timestamp");
-    const json& ts = member(arr[i], "pointcloud_timestamp", w);
+    const json& ts = member(rec, "pointcloud_timestamp", w);
     if (ts.is_number_integer()) {
       f.pointcloud_timestamp = ts.get<long long>();
     } else {
@@ -156,11 +158,11 @@ std::vector<V2xFrameInfo> read_v2x_data_info(const std::string& path) {
         wt.fail("expected an integer timestamp, got '" + s + "'");
       f.pointcloud_timestamp = std::stoll(s);
     }
-    if (arr[i].contains("label_lidar_std_path"))
-      f.label_lidar_std_path = text(arr[i]["label_lidar_std_path"], w.at("label_lidar_std_path"));
-    if (arr[i].contains("intersection_loc")) f.intersection_loc = text(arr[i]["intersection_loc"], w.at("intersection_loc"));
+    if (rec.contains("label_lidar_std_path"))
+      f.label_lidar_std_path = text(rec["label_lidar_std_path"], w.at("label_lidar_std_path"));
+    if (rec.contains("intersection_loc")) f.intersection_loc = text(rec["intersection_loc"], w.at("intersection_loc"));
     out.push_back(std::move(f));
-  }
+  });
   return out;
 }
 
@@ -330,9 +332,9 @@ std::vector<V2xSequenceFiles> index_v2x_dataset(const std::string& dir, const Da
     V2xSequenceFiles f;
     f.info_path = info_path;
     f.sequence_id = id;
-    f.frames = frames;
+    f.frames = std::move(frames);
     f.has_labels = o.load_labels;
-    for (const auto& fr : frames) {
+    for (const auto& fr : f.frames) {
       const std::string rel = fr.label_lidar_std_path.empty() ? "label/lidar/" + fr.frame_id + ".json" : fr.label_lidar_std_path;
       fs::path p = side / rel;
       if (!fs::exists(p) && fs::exists(side.parent_path() / rel)) p = side.parent_path() / rel;

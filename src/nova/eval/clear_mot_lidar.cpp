@@ -59,21 +59,54 @@ std::vector<ClearMotSequence> lidar_class_sequences(const std::vector<Sequence>&
   return out;
 }
 
+namespace {
+ClearMotOptions clear_mot_options(const LidarEvalOptions& opt) {
+  ClearMotOptions copt;
+  copt.iou_threshold = opt.iou_threshold;
+  copt.summation = opt.summation;
+  return copt;
+}
+}  // namespace
+
+LidarEvalStream::LidarEvalStream(const std::vector<std::string>& classes, const LidarEvalOptions& opt,
+                                 const std::string& scratch_dir)
+    : classes_(classes) {
+  for (const auto& cls : classes_)
+    streams_.push_back(std::make_unique<ClassEvaluationStream>(cls, clear_mot_options(opt), opt.hota, opt.per_sequence, scratch_dir));
+}
+
+LidarEvalStream::~LidarEvalStream() = default;
+
+void LidarEvalStream::add(const Sequence& gt, const SequenceResult* result) {
+  std::vector<SequenceResult> results;
+  if (result) results.push_back(*result);
+  for (size_t c = 0; c < classes_.size(); ++c) {
+    auto seqs = lidar_class_sequences({gt}, results, classes_[c]);
+    streams_[c]->add(std::move(seqs.at(0)));
+  }
+}
+
+std::vector<LidarClassEvaluation> LidarEvalStream::finish() {
+  std::vector<LidarClassEvaluation> out;
+  for (auto& s : streams_) out.push_back(s->finish());
+  return out;
+}
+
 std::vector<LidarClassEvaluation> evaluate_lidar_protocol(const std::vector<Sequence>& gt,
                                                           const std::vector<SequenceResult>& results,
                                                           const std::vector<std::string>& classes,
                                                           const LidarEvalOptions& opt) {
-  ClearMotOptions copt;
-  copt.iou_threshold = opt.iou_threshold;
-  copt.summation = opt.summation;
-  std::vector<LidarClassEvaluation> out;
-  for (const auto& cls : classes) {
-    out.push_back(evaluate_class_sequences(cls, lidar_class_sequences(gt, results, cls), copt, opt.hota, opt.per_sequence));
+  std::map<std::string, const SequenceResult*> by_name;
+  for (const auto& r : results) by_name[r.name] = &r;
+  LidarEvalStream stream(classes, opt);
+  for (const auto& g : gt) {
+    const auto it = by_name.find(g.name);
+    stream.add(g, it == by_name.end() ? nullptr : it->second);
   }
-  return out;
+  return stream.finish();
 }
 
-EvalReport lidar_protocol_report(const std::string& protocol, const std::vector<Sequence>& gt,
+EvalReport lidar_protocol_report(const std::string& protocol, const std::vector<std::string>& sequence_names,
                                  const std::vector<LidarClassEvaluation>& evs, const ClassSplit& split,
                                  const LidarEvalOptions& opt) {
   EvalReport rep;
@@ -84,7 +117,7 @@ EvalReport lidar_protocol_report(const std::string& protocol, const std::vector<
                   {"matching", "3D IoU (LiDAR frame), Hungarian per frame"},
                   {"ignore_rules", "none"},
                   {"recall_levels", "40"},
-                  {"sequences", std::to_string(gt.size())}};
+                  {"sequences", std::to_string(sequence_names.size())}};
   // A class with neither ground truth nor predictions has nothing to score: left out of the
   // rows and aggregates instead of adding zeros.
   auto absent = [](const LidarClassEvaluation& ev) {
@@ -100,9 +133,9 @@ EvalReport lidar_protocol_report(const std::string& protocol, const std::vector<
     if (ev.num_predictions == 0) rep.notes.push_back(ev.cls + ": no predictions");
   }
   rep.aggregates = split_aggregates(rep.classes, split);
-  for (size_t si = 0; si < gt.size(); ++si) {
+  for (size_t si = 0; si < sequence_names.size(); ++si) {
     SequenceRows sr;
-    sr.sequence = gt[si].name;
+    sr.sequence = sequence_names[si];
     for (const auto& ev : evs)
       if (!absent(ev) && si < ev.per_sequence.size())
         sr.rows.push_back(clear_mot_row(ev.cls, ev.per_sequence[si],
