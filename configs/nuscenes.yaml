@@ -32,6 +32,19 @@ tracker:
     pedestrian: {gate: 3.0}
     bicycle: {gate: 3.0}
 
+# Kinematic scorer (the baseline, and the prior the LM refines). Keys: src/nova/assoc/kinematic_config.hpp.
+# Ours: small objects are matched by bird's-eye-view centre distance instead of GIoU — a jittery
+# pedestrian, bicycle or motorcycle box a metre off its track has a GIoU far below −0.2 but is
+# still that object. Chosen on simulator seed 205 (Base + Novel AMOTA 85.72 → 90.17), confirmed
+# once on held-out seed 406: Base 59.45 → 61.37, Novel 22.25 → 26.35 (docs/experiments/crossval.md).
+kinematic:
+  distance_scale: 50         # [m]
+  default: {metric: giou_3d, threshold: -0.2}
+  classes:
+    pedestrian: {metric: dist_bev, threshold: 1.5}   # [m]
+    bicycle: {metric: dist_bev, threshold: 1.5}
+    motorcycle: {metric: dist_bev, threshold: 2.0}
+
 # Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
