@@ -186,3 +186,68 @@ TEST(JsonSequence, DatasetFormatReadsIndexAndRejectsMissingFiles) {
   EXPECT_TRUE(fs::exists(dir / "out" / "scene-0042.json"));
   fs::remove_all(dir);
 }
+
+// The dataset a sequence at a time (DatasetFormat::open, result_sink; issue 14): the source hands
+// out what read() reads, a bad file is an error when the source is opened, and the sink writes
+// the bytes write_results writes, only at commit.
+TEST(JsonSequence, StreamedSourceAndSinkEqualTheWholeSetPath) {
+  const fs::path dir = fs::temp_directory_path() / ("nova_json_stream_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  JsonSequenceFile a = sample(), b = sample();
+  b.sequence.name = "scene-0043";
+  b.sequence.frames[0].detections.pop_back();
+  write_file_atomic((dir / "scene-0042.json").string(), format_json_sequence(a));
+  write_file_atomic((dir / "scene-0043.json").string(), format_json_sequence(b));
+  write_file_atomic((dir / "index.json").string(), format_json_index({"scene-0043", "scene-0042"}));
+  DatasetPreset preset;
+  preset.split = split();
+  auto fmt = make_dataset_format("json");
+  const DatasetReadOptions o;
+  const auto whole = fmt->read(dir.string(), preset, o);
+  auto source = fmt->open(dir.string(), preset, o);
+  ASSERT_EQ(source->size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(source->name(i), whole[i].name);
+    EXPECT_EQ(source->num_frames(i), whole[i].num_frames);
+    const Sequence s = source->read(i);
+    ASSERT_EQ(s.frames.size(), whole[i].frames.size());
+    for (size_t t = 0; t < s.frames.size(); ++t) {
+      ASSERT_EQ(s.frames[t].detections.size(), whole[i].frames[t].detections.size());
+      for (size_t k = 0; k < s.frames[t].detections.size(); ++k)
+        EXPECT_EQ(s.frames[t].detections[k].box, whole[i].frames[t].detections[k].box);
+    }
+  }
+
+  std::vector<SequenceResult> results(2);
+  TrackedObject obj;
+  obj.track_id = 4;
+  obj.det.box = {1, 2, 3, 4, 5, 6, 0.5};
+  obj.det.score = 0.375;
+  obj.det.label = "car";
+  for (int i = 0; i < 2; ++i) {
+    results[i].name = whole[i].name;
+    results[i].frames.resize(2);
+    results[i].frames[i].push_back(obj);
+  }
+  fmt->write_results((dir / "whole").string(), dir.string(), results);
+  {
+    auto sink = fmt->result_sink((dir / "streamed").string(), dir.string());
+    for (const auto& r : results) sink->write(r);
+    EXPECT_FALSE(fs::exists(dir / "streamed"));  // nothing appears before commit
+    sink->commit();
+  }
+  for (const char* f : {"scene-0042.json", "scene-0043.json"})
+    EXPECT_EQ(read_text_file((dir / "streamed" / f).string()), read_text_file((dir / "whole" / f).string())) << f;
+
+  // A malformed sequence file is an error when the source is opened, naming the file.
+  write_file_atomic((dir / "scene-0042.json").string(), "{\"format\": \"nova.sequence\"");
+  std::string error;
+  try {
+    fmt->open(dir.string(), preset, o);
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("scene-0042.json"), std::string::npos) << error;
+  fs::remove_all(dir);
+}

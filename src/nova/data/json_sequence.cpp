@@ -393,6 +393,73 @@ SequenceResult read_json_results(const std::string& path, const ClassSplit& spli
 
 namespace {
 
+// The sequence files of DIR/index.json, in index order (each must exist).
+std::vector<std::pair<std::string, std::string>> json_sequence_files(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir + ": not a directory");
+  const std::string index = (fs::path(dir) / "index.json").string();
+  std::vector<std::pair<std::string, std::string>> out;  // (name, path)
+  for (const auto& name : read_json_index(index)) {
+    const std::string p = (fs::path(dir) / (name + ".json")).string();
+    if (!fs::exists(p)) throw Error(index + ": sequences: missing file " + p);
+    out.emplace_back(name, p);
+  }
+  return out;
+}
+
+// One sequence file, read and checked against its index entry.
+Sequence read_indexed_sequence(const std::pair<std::string, std::string>& entry, const DatasetPreset& preset,
+                               const DatasetReadOptions& o) {
+  const auto& [name, p] = entry;
+  JsonSequenceFile f = read_json_sequence(p, preset.split, o.load_labels);
+  if (f.sequence.name != name) throw Error(p + ": name: '" + f.sequence.name + "' but index.json says '" + name + "'");
+  if (o.require_labels && !f.sequence.has_gt) throw Error(p + ": gt: missing (ground truth required)");
+  return std::move(f.sequence);
+}
+
+// The dataset a sequence at a time: every file is read and checked once when opened (so that bad
+// input is one line of error before anything is tracked), and read again when its sequence is
+// asked for.
+class JsonSequenceSource : public SequenceSource {
+ public:
+  JsonSequenceSource(const std::string& dir, const DatasetPreset& preset, const DatasetReadOptions& o)
+      : preset_(preset), options_(o), files_(json_sequence_files(dir)) {
+    for (const auto& f : files_) num_frames_.push_back(read_indexed_sequence(f, preset_, options_).num_frames);
+  }
+  std::size_t size() const override { return files_.size(); }
+  const std::string& name(std::size_t i) const override { return files_.at(i).first; }
+  long num_frames(std::size_t i) const override { return num_frames_.at(i); }
+  Sequence read(std::size_t i) override { return read_indexed_sequence(files_.at(i), preset_, options_); }
+
+ private:
+  DatasetPreset preset_;
+  DatasetReadOptions options_;
+  std::vector<std::pair<std::string, std::string>> files_;
+  std::vector<long> num_frames_;
+};
+
+// Each sequence's results file (format_json_results) staged as the sequence ends; commit() makes
+// them appear at once. One sequence's results in memory.
+class JsonResultSink : public ResultSink {
+ public:
+  explicit JsonResultSink(const std::string& out_dir) : folder_(out_dir) {}
+  void begin_sequence(const std::string& name) override {
+    require_file_name(name, "results: sequence name");
+    current_ = SequenceResult{};
+    current_.name = name;
+  }
+  void add_frame(const std::vector<TrackedObject>& objects) override { current_.frames.push_back(objects); }
+  void end_sequence() override {
+    folder_.write_file(current_.name + ".json", format_json_results(current_));
+    current_ = SequenceResult{};
+  }
+  void commit() override { folder_.commit(); }
+  std::string scratch_dir() const override { return folder_.staging_dir(); }
+
+ private:
+  StagedOutputFolder folder_;
+  SequenceResult current_;
+};
+
 class JsonFormat : public DatasetFormat {
  public:
   std::string name() const override { return "json"; }
@@ -400,17 +467,8 @@ class JsonFormat : public DatasetFormat {
   // The detector option is not used: a sequence file holds one detection set.
   std::vector<Sequence> read(const std::string& dir, const DatasetPreset& preset,
                              const DatasetReadOptions& o) override {
-    if (!fs::is_directory(dir)) throw Error(dir + ": not a directory");
-    const std::string index = (fs::path(dir) / "index.json").string();
     std::vector<Sequence> out;
-    for (const auto& name : read_json_index(index)) {
-      const std::string p = (fs::path(dir) / (name + ".json")).string();
-      if (!fs::exists(p)) throw Error(index + ": sequences: missing file " + p);
-      JsonSequenceFile f = read_json_sequence(p, preset.split, o.load_labels);
-      if (f.sequence.name != name) throw Error(p + ": name: '" + f.sequence.name + "' but index.json says '" + name + "'");
-      if (o.require_labels && !f.sequence.has_gt) throw Error(p + ": gt: missing (ground truth required)");
-      out.push_back(std::move(f.sequence));
-    }
+    for (const auto& f : json_sequence_files(dir)) out.push_back(read_indexed_sequence(f, preset, o));
     return out;
   }
 
@@ -422,6 +480,15 @@ class JsonFormat : public DatasetFormat {
       files.emplace_back(r.name + ".json", format_json_results(r));
     }
     write_folder_atomic(out_dir, files);  // all sequences or none
+  }
+
+  std::unique_ptr<SequenceSource> open(const std::string& dir, const DatasetPreset& preset,
+                                       const DatasetReadOptions& o) override {
+    return std::make_unique<JsonSequenceSource>(dir, preset, o);
+  }
+
+  std::unique_ptr<ResultSink> result_sink(const std::string& out_dir, const std::string&) override {
+    return std::make_unique<JsonResultSink>(out_dir);
   }
 };
 
