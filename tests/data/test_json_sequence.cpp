@@ -8,6 +8,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/data/json_sequence.hpp"
+#include "source_matches_read.hpp"
 
 using namespace nova;
 namespace fs = std::filesystem;
@@ -206,18 +207,7 @@ TEST(JsonSequence, StreamedSourceAndSinkEqualTheWholeSetPath) {
   const DatasetReadOptions o;
   const auto whole = fmt->read(dir.string(), preset, o);
   auto source = fmt->open(dir.string(), preset, o);
-  ASSERT_EQ(source->size(), 2u);
-  for (size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(source->name(i), whole[i].name);
-    EXPECT_EQ(source->num_frames(i), whole[i].num_frames);
-    const Sequence s = source->read(i);
-    ASSERT_EQ(s.frames.size(), whole[i].frames.size());
-    for (size_t t = 0; t < s.frames.size(); ++t) {
-      ASSERT_EQ(s.frames[t].detections.size(), whole[i].frames[t].detections.size());
-      for (size_t k = 0; k < s.frames[t].detections.size(); ++k)
-        EXPECT_EQ(s.frames[t].detections[k].box, whole[i].frames[t].detections[k].box);
-    }
-  }
+  nova::testing::expect_source_matches_read(*source, whole);
 
   std::vector<SequenceResult> results(2);
   TrackedObject obj;

@@ -8,6 +8,7 @@
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
 #include "nova/data/v2x_dataset.hpp"
+#include "source_matches_read.hpp"
 
 using namespace nova;
 namespace fs = std::filesystem;
@@ -204,22 +205,7 @@ TEST(V2xDataset, StreamedSourceAndSinkEqualTheWholeSetPath) {
   auto format = make_dataset_format("v2x");
   const auto whole = format->read(d.path.string(), preset, o);
   auto source = format->open(d.path.string(), preset, o);
-  ASSERT_EQ(source->size(), whole.size());
-  for (size_t i = 0; i < whole.size(); ++i) {
-    EXPECT_EQ(source->name(i), whole[i].name);
-    EXPECT_EQ(source->num_frames(i), whole[i].num_frames);
-    const Sequence s = source->read(i);
-    ASSERT_EQ(s.frames.size(), whole[i].frames.size());
-    for (size_t t = 0; t < s.frames.size(); ++t) {
-      ASSERT_EQ(s.frames[t].detections.size(), whole[i].frames[t].detections.size());
-      for (size_t k = 0; k < s.frames[t].detections.size(); ++k) {
-        EXPECT_EQ(s.frames[t].detections[k].box, whole[i].frames[t].detections[k].box);
-        EXPECT_EQ(s.frames[t].detections[k].label, whole[i].frames[t].detections[k].label);
-      }
-      ASSERT_EQ(s.gt[t].size(), whole[i].gt[t].size());
-      for (size_t k = 0; k < s.gt[t].size(); ++k) EXPECT_EQ(s.gt[t][k].track_id, whole[i].gt[t][k].track_id);
-    }
-  }
+  nova::testing::expect_source_matches_read(*source, whole);
 
   std::vector<SequenceResult> results(2);
   results[0].name = "0000";
