@@ -83,7 +83,30 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const char* tables[] = {"scene", "sample", "sample_data", "sample_annotation", "instance", "category",
                                    "attribute", "ego_pose", "calibrated_sensor", "sensor", "visibility", "log", "map"};
     for (const char* t : tables) put(std::string("db/v1.0-mini/") + t + ".json", data, size);
-    nova::read_nuscenes_database((scratch() / "db").string(), "v1.0-mini");
+    const std::string root = (scratch() / "db").string();
+    if (size % 2 == 0) {
+      nova::read_nuscenes_database(root, "v1.0-mini");
+    } else {
+      // The streamed evaluation's path: annotations scanned into runs of consecutive records of
+      // one sample, each run read back from its span (nuscenes_eval_scenes.cpp).
+      struct Run {
+        std::size_t first, count;
+        nova::JsonSpan span;
+        std::string sample;
+      };
+      std::vector<Run> runs;
+      nova::scan_nuscenes_sample_annotations(root, "v1.0-mini",
+                                             [&](std::size_t record, const nova::JsonSpan& span,
+                                                 const nova::NuScenesSampleAnnotation& a) {
+                                               if (!runs.empty() && runs.back().sample == a.sample_token) {
+                                                 ++runs.back().count;
+                                                 runs.back().span.length = span.offset + span.length - runs.back().span.offset;
+                                               } else {
+                                                 runs.push_back({record, 1, span, a.sample_token});
+                                               }
+                                             });
+      for (const Run& r : runs) nova::read_nuscenes_sample_annotations(root, "v1.0-mini", r.first, r.count, r.span);
+    }
 #elif defined(NOVA_FUZZ_V2X)
     const std::string p = put("v2x.json", data, size);
     if (size % 3 == 0) nova::read_v2x_data_info(p);

@@ -44,6 +44,10 @@ for t in safetensors tokenizer; do mkdir -p $C/$t; cp fuzz/corpus/$t/* $C/$t/ 2>
 
 run_one() {
   local t=$1 log=$B/fuzz_$1.log
+  # Only this run's findings count: artifacts of earlier runs are moved aside (kept, not counted).
+  if [ -d $B/artifacts/$t ] && [ -n "$(ls -A $B/artifacts/$t)" ]; then
+    mkdir -p $B/artifacts-old/$t && mv $B/artifacts/$t/* $B/artifacts-old/$t/
+  fi
   mkdir -p $B/artifacts/$t
   $B/fuzz/fuzz_$t -max_total_time=$SECONDS_EACH -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     -artifact_prefix=$B/artifacts/$t/ $C/$t > $log 2>&1

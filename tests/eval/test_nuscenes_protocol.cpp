@@ -2,6 +2,7 @@
 // filters, interpolation, split checks, Base/Novel report, bad submissions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -142,6 +143,44 @@ TEST_F(NuScenesProtocol, SplitsAndVersions) {
   options_.eval_set = "val";
   EXPECT_NE(error_of([&] { evaluate_nuscenes(options_); }).find("not compatible with version 'v1.0-mini'"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace nova
+
+namespace nova {
+namespace {
+
+// The evaluation reads a scene's annotations back from byte-span runs of consecutive records of
+// one sample: a table whose records are not grouped by sample (each its own run, read one by one)
+// and one whose samples are interleaved give the same numbers as the table in sample order.
+TEST_F(NuScenesProtocol, AnnotationOrderInTheTableChangesNothing) {
+  auto noisy = testing::perfect_submission(db_, {"scene-0103", "scene-0916"});
+  for (auto& [token, boxes] : noisy.results)
+    for (size_t k = 0; k < boxes.size(); ++k) boxes[k].translation[0] += 0.3 * static_cast<double>(k % 3);
+  write(noisy);
+  const NuScenesEvalResult ordered = evaluate_nuscenes(options_);
+  for (int variant = 0; variant < 2; ++variant) {
+    NuScenesDatabase db = db_;
+    auto& anns = db.sample_annotation;
+    if (variant == 0) std::reverse(anns.begin(), anns.end());  // every sample's run broken up
+    else std::stable_partition(anns.begin(), anns.end(), [&](const NuScenesSampleAnnotation& a) {
+      return std::hash<std::string>{}(a.token) % 2 == 0;  // two runs per sample, interleaved
+    });
+    write_nuscenes_database(dir_.string(), "v1.0-mini", db);
+    const NuScenesEvalResult r = evaluate_nuscenes(options_);
+    EXPECT_EQ(r.gt_counts.after_bike_racks, ordered.gt_counts.after_bike_racks) << variant;
+    for (size_t c = 0; c < r.classes.size(); ++c) {
+      const auto& a = r.classes[c];
+      const auto& b = ordered.classes[c];
+      EXPECT_EQ(a.gt_boxes, b.gt_boxes) << a.name;
+      if (a.gt_boxes == 0) continue;
+      EXPECT_EQ(a.amota, b.amota) << a.name << " variant " << variant;
+      EXPECT_EQ(a.best.motp, b.best.motp) << a.name;
+      EXPECT_EQ(a.best.ids, b.best.ids) << a.name;
+      EXPECT_EQ(a.hota.hota, b.hota.hota) << a.name;
+    }
+  }
 }
 
 }  // namespace
