@@ -7,6 +7,8 @@
 #include <fstream>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
 #include "data/test_nuscenes_fixture.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -304,6 +306,74 @@ TEST(NuScenesFormat, IncompleteOrUnknownDetectionsAreErrors) {
   write_nuscenes_detections(o.detector, dets);
   e = error_of([&] { fmt->read(dir.string(), preset, o); });
   EXPECT_NE(e.find("results.bogus: sample token not in"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace nova
+
+namespace nova {
+namespace {
+namespace fs = std::filesystem;
+
+// Result files are written member by member (NuScenesResultWriter), never as one JSON tree: the
+// bytes equal what the tree json{{"meta", …}, {"results", …}}.dump() + "\n" gives, for both kinds,
+// a NaN velocity (null) and shortest round-trip doubles included.
+TEST(NuScenesResults, StreamedWriterWritesTheTreesBytes) {
+  const fs::path dir = fs::temp_directory_path() / ("nova_nures_bytes_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  NuScenesResults r;
+  r.meta.use_camera = true;
+  for (const char* token : {"b-token", "a-token"}) {
+    NuScenesBox b;
+    b.sample_token = token;
+    b.translation = {1.0 / 3.0, -2.5, 0.125};
+    b.size = {1.9, 4.5, 1.6};
+    b.rotation = {0.5, 0.5, 0.5, 0.5};
+    b.velocity = {std::nan(""), 0.1};
+    b.name = "car";
+    b.score = 0.7;
+    b.tracking_id = "t7";
+    b.attribute_name = "vehicle.moving";
+    r.results[token] = {b, b};
+  }
+  for (const bool tracking : {false, true}) {
+    nlohmann::json results = nlohmann::json::object();
+    for (const auto& [token, boxes] : r.results) {
+      nlohmann::json arr = nlohmann::json::array();
+      for (const auto& b : boxes) {
+        nlohmann::json o = {{"sample_token", b.sample_token},
+                            {"translation", {b.translation[0], b.translation[1], b.translation[2]}},
+                            {"size", {b.size[0], b.size[1], b.size[2]}},
+                            {"rotation", {b.rotation[0], b.rotation[1], b.rotation[2], b.rotation[3]}},
+                            {"velocity", {b.velocity[0], b.velocity[1]}}};
+        if (tracking) {
+          o["tracking_id"] = b.tracking_id;
+          o["tracking_name"] = b.name;
+          o["tracking_score"] = b.score;
+        } else {
+          o["detection_name"] = b.name;
+          o["detection_score"] = b.score;
+          o["attribute_name"] = b.attribute_name;
+        }
+        arr.push_back(o);
+      }
+      results[token] = arr;
+    }
+    const nlohmann::json meta = {{"use_camera", true}, {"use_lidar", true}, {"use_radar", false},
+                                 {"use_map", false},   {"use_external", false}};
+    const std::string expected = nlohmann::json{{"meta", meta}, {"results", results}}.dump() + "\n";
+    const std::string path = (dir / (tracking ? "trk.json" : "det.json")).string();
+    if (tracking) write_nuscenes_tracking(path, r);
+    else write_nuscenes_detections(path, r);
+    EXPECT_EQ(read_text_file(path), expected) << path;
+    EXPECT_FALSE(fs::exists(path + ".tmp." + std::to_string(::getpid())));
+  }
+  // A symlink at the path is refused, as every output is.
+  fs::create_symlink(dir / "trk.json", dir / "link.json");
+  EXPECT_THROW(write_nuscenes_tracking((dir / "link.json").string(), r), Error);
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
   fs::remove_all(dir);
 }
 

@@ -169,7 +169,7 @@ class NuScenesResultSink : public ResultSink {
     const auto [dataroot, version] = resolve_nuscenes_root(data_dir);
     db_ = read_nuscenes_database(dataroot, version, {"scene", "sample"});
     index_ = std::make_unique<NuScenesIndex>(db_, (fs::path(dataroot) / version).string());
-    writer_ = std::make_unique<NuScenesTrackingWriter>(stage_.stage_path(kNuScenesSubmissionFile));
+    writer_ = std::make_unique<NuScenesResultWriter>(stage_.stage_path(kNuScenesSubmissionFile), NuScenesResultKind::Tracking);
   }
 
   void begin_sequence(const std::string& name) override {
@@ -222,7 +222,7 @@ class NuScenesResultSink : public ResultSink {
   std::set<std::string> tracking_;
   NuScenesDatabase db_;
   std::unique_ptr<NuScenesIndex> index_;  // refers to db_
-  std::unique_ptr<NuScenesTrackingWriter> writer_;
+  std::unique_ptr<NuScenesResultWriter> writer_;
   std::string scene_;
   std::vector<std::string> samples_;
   std::size_t next_ = 0;

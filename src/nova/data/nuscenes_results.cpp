@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "nova/core/error.hpp"
+#include "nova/core/parse.hpp"
 #include "nova/data/json_spans.hpp"
 #include "nova/data/nuscenes_json.hpp"
 
@@ -172,10 +173,23 @@ json meta_json(const NuScenesMeta& m) {
           {"use_map", m.use_map},       {"use_external", m.use_external}};
 }
 
+// The whole file through the streaming writer, into a temporary sibling renamed into place (a
+// symlink, device or folder at `path` is refused first, as write_file_atomic does).
 void write_results(const std::string& path, const NuScenesResults& r, Kind kind) {
-  json results = json::object();
-  for (const auto& [token, boxes] : r.results) results[token] = boxes_json(boxes, kind);
-  nujson::write_json_file(path, json{{"meta", meta_json(r.meta)}, {"results", results}});
+  require_replaceable_output(path);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  try {
+    NuScenesResultWriter w(tmp, kind, r.meta);
+    for (const auto& [token, boxes] : r.results) w.add_sample(token, boxes);  // sorted by token
+    w.finish();
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw Error(path + ": cannot rename temporary file into place");
+  }
 }
 
 }  // namespace
@@ -216,23 +230,24 @@ NuScenesResults read_nuscenes_tracking(const std::string& path) { return read_re
 
 void write_nuscenes_tracking(const std::string& path, const NuScenesResults& r) { write_results(path, r, Kind::Tracking); }
 
-NuScenesTrackingWriter::NuScenesTrackingWriter(const std::string& path, const NuScenesMeta& meta) : path_(path) {
+NuScenesResultWriter::NuScenesResultWriter(const std::string& path, NuScenesResultKind kind, const NuScenesMeta& meta)
+    : path_(path), kind_(kind) {
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) throw Error(path + ": cannot create: " + std::strerror(errno));
   // The bytes json{{"meta", …}, {"results", …}}.dump() writes, one member at a time.
   put("{\"meta\":" + meta_json(meta).dump() + ",\"results\":{");
 }
 
-NuScenesTrackingWriter::~NuScenesTrackingWriter() {
+NuScenesResultWriter::~NuScenesResultWriter() {
   if (file_) std::fclose(file_);
 }
 
-void NuScenesTrackingWriter::add_sample(const std::string& token, const std::vector<NuScenesBox>& boxes) {
+void NuScenesResultWriter::add_sample(const std::string& token, const std::vector<NuScenesBox>& boxes) {
   NOVA_ASSERT(file_ != nullptr);
-  put((samples_++ ? "," : "") + json(token).dump() + ":" + boxes_json(boxes, Kind::Tracking).dump());
+  put((samples_++ ? "," : "") + json(token).dump() + ":" + boxes_json(boxes, kind_).dump());
 }
 
-void NuScenesTrackingWriter::finish() {
+void NuScenesResultWriter::finish() {
   NOVA_ASSERT(file_ != nullptr);
   put("}}\n");
   const bool failed = std::fflush(file_) != 0 || std::ferror(file_) || ::fsync(fileno(file_)) != 0;
@@ -242,7 +257,7 @@ void NuScenesTrackingWriter::finish() {
   if (failed || !closed) throw Error(path_ + ": write failed: " + std::strerror(e));
 }
 
-void NuScenesTrackingWriter::put(const std::string& text) {
+void NuScenesResultWriter::put(const std::string& text) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
     throw Error(path_ + ": write failed: " + std::strerror(errno));
 }

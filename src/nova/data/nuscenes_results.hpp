@@ -80,23 +80,25 @@ class NuScenesResultIndex {
 NuScenesResults read_nuscenes_tracking(const std::string& path);
 void write_nuscenes_tracking(const std::string& path, const NuScenesResults& r);
 
-// A tracking submission written sample by sample, so that `nova track` holds one scene's results:
-// the bytes write_nuscenes_tracking writes for the same samples, except that samples appear in
-// the order added (scene by scene) rather than sorted by token (readers key them by token). The
-// file is created at once and is complete after finish(); the caller writes it somewhere staged
-// (StagedOutputFolder), so a run that fails half-way leaves nothing.
-class NuScenesTrackingWriter {
+// A result file written sample by sample, so that `nova track` holds one scene's results: the
+// bytes of json{{"meta", …}, {"results", {token: [boxes], …}}}.dump() + "\n", with samples in the
+// order added (write_nuscenes_detections / write_nuscenes_tracking add them sorted by token, as
+// the tree would; `nova track` scene by scene — readers key them by token). The file is created at
+// once and is complete after finish(); the caller writes it somewhere staged (StagedOutputFolder,
+// or a temporary sibling renamed into place), so a run that fails half-way leaves nothing.
+class NuScenesResultWriter {
  public:
-  explicit NuScenesTrackingWriter(const std::string& path, const NuScenesMeta& meta = {});
-  ~NuScenesTrackingWriter();
-  NuScenesTrackingWriter(const NuScenesTrackingWriter&) = delete;
-  NuScenesTrackingWriter& operator=(const NuScenesTrackingWriter&) = delete;
+  NuScenesResultWriter(const std::string& path, NuScenesResultKind kind, const NuScenesMeta& meta = {});
+  ~NuScenesResultWriter();
+  NuScenesResultWriter(const NuScenesResultWriter&) = delete;
+  NuScenesResultWriter& operator=(const NuScenesResultWriter&) = delete;
   void add_sample(const std::string& token, const std::vector<NuScenesBox>& boxes);
   void finish();  // closing brackets, flushed and synced; errors name the file
 
  private:
   void put(const std::string& text);
   std::string path_;
+  NuScenesResultKind kind_;
   std::FILE* file_ = nullptr;
   long samples_ = 0;
 };
