@@ -19,7 +19,9 @@ tracker:
   birth_threshold: 0.1
   gate: 4.0                  # [m] 3D centre distance
   min_hits: 2
-  max_age: 3                 # [frames] removed once misses > 3 (the paper states 30)
+  max_age: 12                # [frames] removed once misses > 12 (the release: 3, the paper states 30); ours:
+                             # the Novel detector misses often, and a track lost after 3 frames (0.3 s at the
+                             # simulator's 10 Hz) is reborn with a new id (docs/experiments/crossval.md)
   motion: none               # or constant_velocity (ours); the kinematic scorer always runs its CV (kinematic:)
   assignment: hungarian
   emit_lost: true
@@ -31,6 +33,7 @@ tracker:
     bus: {gate: 8.0}
     pedestrian: {gate: 3.0}
     bicycle: {gate: 3.0}
+    motorcycle: {min_hits: 1}  # ours: a Novel class seen ~half the time; confirmed on its first hit
 
 # Kinematic scorer (the baseline, and the prior the LM refines). Keys: src/nova/assoc/kinematic_config.hpp.
 # Ours: small objects are matched by bird's-eye-view centre distance instead of GIoU — a jittery

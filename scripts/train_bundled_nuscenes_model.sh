@@ -12,7 +12,7 @@ OUT="${2:-$ROOT/models/nova-tiny-nuscenes-sim}"
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/nova-tiny-nuscenes.XXXXXX")"
 trap 'rm -rf "$WORK"' EXIT
 "$NOVA" simulate --preset "$ROOT/configs/sim/nuscenes.yaml" --format nuscenes --out "$WORK/data" --seed 101 --scenes 20 --quiet
-"$NOVA" train --config "$ROOT/configs/nuscenes.yaml" --data "$WORK/data" --out "$WORK/run" --threads 2 --no-progress \
+"$NOVA" train --config "$ROOT/configs/nuscenes_bundled_training.yaml" --data "$WORK/data" --out "$WORK/run" --threads 2 --no-progress \
   --val-sequences none
 mkdir -p "$OUT"
 for f in config.json model.safetensors tokenizer.json geo_components.safetensors training.json; do
