@@ -87,7 +87,7 @@ TEST(KinematicConfigKeys, TheDumpIsTheSectionAsAPresetWritesIt) {
 
 TEST(KinematicConfigKeys, PresetsKeepTheirSettingsThroughTheDump) {
   for (const char* name : {"kitti.yaml", "kitti_ab3dmot.yaml", "kitti_lm_motion_gated.yaml", "kitti_nova_release.yaml",
-                           "nuscenes.yaml", "v2x.yaml"}) {
+                           "nuscenes.yaml", "nuscenes_nova_release.yaml", "nuscenes_bundled_training.yaml", "v2x.yaml"}) {
     SCOPED_TRACE(name);
     const DatasetPreset p = load_preset(std::string(NOVA_SOURCE_DIR) + "/configs/" + name);
     const KinematicConfig c = parse_kinematic_config(p.section("kinematic"), p.path);

@@ -99,6 +99,28 @@ TEST(Preset, TheKittiVariantsExtendTheDefaultPreset) {
   EXPECT_EQ(release.section("lm")["model"].as<std::string>(), kitti.section("lm")["model"].as<std::string>());
 }
 
+TEST(Preset, TheNuScenesVariantsExtendTheDefaultPreset) {
+  // configs/nuscenes_nova_release.yaml takes back nova's additions (the release's tracker, the LM
+  // alone); nuscenes_bundled_training.yaml only the bundled model's training-time lifecycle.
+  const std::string dir = std::string(NOVA_SOURCE_DIR) + "/configs/";
+  const DatasetPreset nu = load_preset(dir + "nuscenes.yaml");
+  const DatasetPreset release = load_preset(dir + "nuscenes_nova_release.yaml");
+  const DatasetPreset training = load_preset(dir + "nuscenes_bundled_training.yaml");
+  EXPECT_EQ(release.split.classes(), nu.split.classes());
+  EXPECT_TRUE(nu.section("lm")["kinematic_prior"]);
+  EXPECT_FALSE(release.section("lm")["kinematic_prior"]);
+  EXPECT_EQ(release.section("tracker")["track_class"].as<std::string>(), "last");
+  EXPECT_EQ(nu.section("tracker")["track_class"].as<std::string>(), "vote");
+  EXPECT_EQ(release.section("tracker")["max_age"].as<int>(), 3);
+  EXPECT_EQ(release.section("tracker")["hit_bonus"].as<double>(), 0.0);
+  EXPECT_EQ(release.section("train")["ratios"]["on_policy"].as<double>(), 0.0);
+  EXPECT_EQ(nu.section("tracker")["max_age"].as<int>(), 12);
+  EXPECT_EQ(training.section("tracker")["max_age"].as<int>(), 3);
+  EXPECT_EQ(training.section("tracker")["classes"]["motorcycle"]["min_hits"].as<int>(), 2);
+  EXPECT_EQ(YAML::Dump(training.section("train")), YAML::Dump(nu.section("train")));
+  EXPECT_EQ(YAML::Dump(training.section("kinematic")), YAML::Dump(nu.section("kinematic")));
+}
+
 // The preset's own keys come from one table (preset.cpp): read, then the split built from them;
 // a wrong type is a one-line error naming the key.
 TEST(Preset, TheHeaderKeysAreReadAndBadOnesNamed) {
