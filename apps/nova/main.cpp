@@ -19,14 +19,16 @@ void print_usage() {
   std::printf("\n`nova <command> --help` describes each command's options.\n");
 }
 
-// One error line of at most 300 characters: a hostile 10 MB field must not become a 10 MB line.
-std::string one_short_line(const char* what) {
+// One error line of at most 300 characters, `prefix` ("nova track: error: ") included: a hostile
+// 10 MB field must not become a 10 MB line.
+std::string one_short_line(const std::string& prefix, const char* what) {
   std::string s(what);
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
   constexpr size_t kMax = 300;
-  if (s.size() > kMax) s = s.substr(0, kMax - 40) + " ... (" + std::to_string(s.size()) + " characters in all)";
-  return s;
+  const size_t room = kMax > prefix.size() + 60 ? kMax - prefix.size() : 60;
+  if (s.size() > room) s = s.substr(0, room - 40) + " ... (" + std::to_string(s.size()) + " characters in all)";
+  return prefix + s;
 }
 
 }  // namespace
@@ -55,13 +57,13 @@ int main(int argc, char** argv) {
     }
     return cmd->run(argc - 2, argv + 2);
   } catch (const nova::Error& e) {
-    std::fprintf(stderr, "nova %s: error: %s\n", argv[1], one_short_line(e.what()).c_str());
+    std::fprintf(stderr, "%s\n", one_short_line("nova " + std::string(argv[1]) + ": error: ", e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "nova %s: error: out of memory\n", argv[1]);
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "nova %s: error: %s\n", argv[1], one_short_line(e.what()).c_str());
+    std::fprintf(stderr, "%s\n", one_short_line("nova " + std::string(argv[1]) + ": error: ", e.what()).c_str());
     return 2;
   }
 }

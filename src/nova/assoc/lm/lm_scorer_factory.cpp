@@ -53,7 +53,7 @@ void check_model_class_split(const std::string& model_dir, const nova::DatasetPr
   if (!same(base, preset.split.base()) || !same(novel, preset.split.novel()))
     throw nova::Error("model " + model_dir + " was trained with Base " + list(base) + " / Novel " + list(novel) +
                       ", but " + preset.path + " has Base " + list(preset.split.base()) + " / Novel " +
-                      list(preset.split.novel()) + " (use a model trained with this split)");
+                      list(preset.split.novel()));  // kept short: two paths already fill most of a 300-character line
 }
 
 // The preset's train.geometry_frame, when it states one, must be the model's (saved with the model).
