@@ -472,14 +472,12 @@ class JsonFormat : public DatasetFormat {
     return out;
   }
 
-  void write_results(const std::string& out_dir, const std::string& data_dir,
+  void write_results(const std::string& out_dir, const std::string&,
                      const std::vector<SequenceResult>& results) override {
-    std::vector<std::pair<std::string, std::string>> files;
-    for (const auto& r : results) {
-      require_file_name(r.name, "results: sequence name");
-      files.emplace_back(r.name + ".json", format_json_results(r));
-    }
-    write_folder_atomic(out_dir, files);  // all sequences or none
+    for (const auto& r : results) require_file_name(r.name, "results: sequence name");  // before any is staged
+    JsonResultSink sink(out_dir);
+    for (const auto& r : results) sink.write(r);
+    sink.commit();  // all sequences or none
   }
 
   std::unique_ptr<SequenceSource> open(const std::string& dir, const DatasetPreset& preset,

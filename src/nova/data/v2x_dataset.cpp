@@ -405,6 +405,16 @@ class V2xResultSink : public ResultSink {
       : folder_(out_dir),
         info_path_((fs::path(v2x_vehicle_side_dir(data_dir)) / "data_info.json").string()),
         by_seq_(group_frames(read_v2x_data_info(info_path_))) {}
+  // What write_results checks of a whole sequence's results before staging anything.
+  void check_fits(const SequenceResult& r) const {
+    auto it = by_seq_.find(r.name);
+    if (it == by_seq_.end()) throw Error(info_path_ + ": no sequence '" + r.name + "' for the results");
+    if (r.frames.size() > it->second.size())
+      throw Error(info_path_ + ": sequence " + r.name + " has " + std::to_string(it->second.size()) +
+                  " frames, results have " + std::to_string(r.frames.size()));
+    require_file_name(r.name, "results: sequence id");
+    for (const auto& f : it->second) require_file_name(f.frame_id, "results: frame id");
+  }
   void begin_sequence(const std::string& name) override {
     auto it = by_seq_.find(name);
     if (it == by_seq_.end()) throw Error(info_path_ + ": no sequence '" + name + "' for the results");
@@ -417,17 +427,17 @@ class V2xResultSink : public ResultSink {
     if (frame_ >= frames_->size())
       throw Error(info_path_ + ": sequence " + name_ + " has " + std::to_string(frames_->size()) +
                   " frames, results have more");
-    write(objects);
+    write_frame(objects);
   }
   void end_sequence() override {
     static const std::vector<TrackedObject> none;
-    while (frame_ < frames_->size()) write(none);  // frames without results: empty files, as write_results
+    while (frame_ < frames_->size()) write_frame(none);  // frames without results get empty files
   }
   void commit() override { folder_.commit(); }
   std::string scratch_dir() const override { return folder_.staging_dir(); }
 
  private:
-  void write(const std::vector<TrackedObject>& objects) {
+  void write_frame(const std::vector<TrackedObject>& objects) {
     const std::string& fid = (*frames_)[frame_++].frame_id;
     require_file_name(fid, "results: frame id");
     folder_.write_file((fs::path(name_) / (fid + ".json")).string(), format_v2x_results(objects, fid));
@@ -456,25 +466,10 @@ class V2xFormat : public DatasetFormat {
 
   void write_results(const std::string& out_dir, const std::string& data_dir,
                      const std::vector<SequenceResult>& results) override {
-    const std::string info_path = (fs::path(v2x_vehicle_side_dir(data_dir)) / "data_info.json").string();
-    const auto by_seq = group_frames(read_v2x_data_info(info_path));
-    std::vector<std::pair<std::string, std::string>> files;
-    for (const auto& r : results) {
-      auto it = by_seq.find(r.name);
-      if (it == by_seq.end()) throw Error(info_path + ": no sequence '" + r.name + "' for the results");
-      if (r.frames.size() > it->second.size())
-        throw Error(info_path + ": sequence " + r.name + " has " + std::to_string(it->second.size()) +
-                    " frames, results have " + std::to_string(r.frames.size()));
-      require_file_name(r.name, "results: sequence id");
-      for (size_t t = 0; t < it->second.size(); ++t) {
-        const std::string& fid = it->second[t].frame_id;
-        require_file_name(fid, "results: frame id");
-        static const std::vector<TrackedObject> none;
-        files.emplace_back((fs::path(r.name) / (fid + ".json")).string(),
-                           format_v2x_results(t < r.frames.size() ? r.frames[t] : none, fid));
-      }
-    }
-    write_folder_atomic(out_dir, files);  // all sequences or none
+    V2xResultSink sink(out_dir, data_dir);
+    for (const auto& r : results) sink.check_fits(r);  // every sequence checked before any is staged
+    for (const auto& r : results) sink.write(r);
+    sink.commit();  // all sequences or none
   }
 
   std::unique_ptr<SequenceSource> open(const std::string& dir, const DatasetPreset& preset,

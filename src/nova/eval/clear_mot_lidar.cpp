@@ -12,6 +12,43 @@
 
 namespace nova {
 
+ClearMotSequence lidar_class_sequence(const Sequence& g, const SequenceResult* res, const std::string& cls) {
+  ClearMotSequence seq;
+  seq.name = g.name;
+  const int n_frames = static_cast<int>(std::max(g.gt.size(), static_cast<size_t>(std::max(0, g.num_frames))));
+  seq.far_frames = n_frames;
+  seq.frames.resize(n_frames);
+  for (int f = 0; f < n_frames; ++f) {
+    ClearMotFrame& fr = seq.frames[f];
+    std::vector<const GtObject*> gts;
+    if (static_cast<size_t>(f) < g.gt.size())
+      for (const auto& o : g.gt[f])
+        if (o.track_id >= 0 && o.label == cls) gts.push_back(&o);
+    std::vector<const TrackedObject*> preds;
+    if (res && static_cast<size_t>(f) < res->frames.size()) {
+      std::set<int> ids;
+      for (const auto& t : res->frames[f]) {
+        if (t.det.label != cls) continue;
+        if (!ids.insert(t.track_id).second)
+          throw Error("results " + g.name + ": frame " + std::to_string(f) + ": track id " +
+                      std::to_string(t.track_id) + " occurs twice (class " + cls + ")");
+        preds.push_back(&t);
+      }
+    }
+    // source: the box's index in its frame's list (g.gt[f], res->frames[f]).
+    for (const auto* o : gts) fr.gt.push_back({o->track_id, false, static_cast<long>(o - g.gt[f].data())});
+    for (const auto* t : preds) fr.preds.push_back({t->track_id, t->det.score, false, static_cast<long>(t - res->frames[f].data())});
+    fr.iou.resize(gts.size() * preds.size());
+    for (size_t i = 0; i < gts.size(); ++i)
+      for (size_t k = 0; k < preds.size(); ++k) fr.iou[i * preds.size() + k] = iou_3d(gts[i]->box, preds[k]->det.box);
+  }
+  if (res)
+    for (size_t f = n_frames; f < res->frames.size(); ++f)
+      for (const auto& t : res->frames[f])
+        if (t.det.label == cls) seq.unevaluated.push_back({t.track_id, t.det.score, false});
+  return seq;
+}
+
 std::vector<ClearMotSequence> lidar_class_sequences(const std::vector<Sequence>& gt,
                                                     const std::vector<SequenceResult>& results,
                                                     const std::string& cls) {
@@ -19,42 +56,8 @@ std::vector<ClearMotSequence> lidar_class_sequences(const std::vector<Sequence>&
   for (const auto& r : results) by_name[r.name] = &r;
   std::vector<ClearMotSequence> out;
   for (const auto& g : gt) {
-    ClearMotSequence seq;
-    seq.name = g.name;
-    const int n_frames = static_cast<int>(std::max(g.gt.size(), static_cast<size_t>(std::max(0, g.num_frames))));
-    seq.far_frames = n_frames;
-    seq.frames.resize(n_frames);
     const auto it = by_name.find(g.name);
-    const SequenceResult* res = it == by_name.end() ? nullptr : it->second;
-    for (int f = 0; f < n_frames; ++f) {
-      ClearMotFrame& fr = seq.frames[f];
-      std::vector<const GtObject*> gts;
-      if (static_cast<size_t>(f) < g.gt.size())
-        for (const auto& o : g.gt[f])
-          if (o.track_id >= 0 && o.label == cls) gts.push_back(&o);
-      std::vector<const TrackedObject*> preds;
-      if (res && static_cast<size_t>(f) < res->frames.size()) {
-        std::set<int> ids;
-        for (const auto& t : res->frames[f]) {
-          if (t.det.label != cls) continue;
-          if (!ids.insert(t.track_id).second)
-            throw Error("results " + g.name + ": frame " + std::to_string(f) + ": track id " +
-                        std::to_string(t.track_id) + " occurs twice (class " + cls + ")");
-          preds.push_back(&t);
-        }
-      }
-      // source: the box's index in its frame's list (g.gt[f], res->frames[f]).
-      for (const auto* o : gts) fr.gt.push_back({o->track_id, false, static_cast<long>(o - g.gt[f].data())});
-      for (const auto* t : preds) fr.preds.push_back({t->track_id, t->det.score, false, static_cast<long>(t - res->frames[f].data())});
-      fr.iou.resize(gts.size() * preds.size());
-      for (size_t i = 0; i < gts.size(); ++i)
-        for (size_t k = 0; k < preds.size(); ++k) fr.iou[i * preds.size() + k] = iou_3d(gts[i]->box, preds[k]->det.box);
-    }
-    if (res)
-      for (size_t f = n_frames; f < res->frames.size(); ++f)
-        for (const auto& t : res->frames[f])
-          if (t.det.label == cls) seq.unevaluated.push_back({t.track_id, t.det.score, false});
-    out.push_back(std::move(seq));
+    out.push_back(lidar_class_sequence(g, it == by_name.end() ? nullptr : it->second, cls));
   }
   return out;
 }
@@ -78,12 +81,7 @@ LidarEvalStream::LidarEvalStream(const std::vector<std::string>& classes, const 
 LidarEvalStream::~LidarEvalStream() = default;
 
 void LidarEvalStream::add(const Sequence& gt, const SequenceResult* result) {
-  std::vector<SequenceResult> results;
-  if (result) results.push_back(*result);
-  for (size_t c = 0; c < classes_.size(); ++c) {
-    auto seqs = lidar_class_sequences({gt}, results, classes_[c]);
-    streams_[c]->add(std::move(seqs.at(0)));
-  }
+  for (size_t c = 0; c < classes_.size(); ++c) streams_[c]->add(lidar_class_sequence(gt, result, classes_[c]));
 }
 
 std::vector<LidarClassEvaluation> LidarEvalStream::finish() {

@@ -31,6 +31,8 @@ struct LidarEvalOptions {
 std::vector<ClearMotSequence> lidar_class_sequences(const std::vector<Sequence>& gt,
                                                     const std::vector<SequenceResult>& results,
                                                     const std::string& cls);
+// The same for one GT sequence and its results (nullptr: no predictions).
+ClearMotSequence lidar_class_sequence(const Sequence& gt, const SequenceResult* result, const std::string& cls);
 
 using LidarClassEvaluation = ClassEvaluation;  // see clear_mot_hota.hpp
 

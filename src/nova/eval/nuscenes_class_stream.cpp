@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_set>
 
 #include "nova/core/error.hpp"
 
@@ -47,18 +46,12 @@ NuClassEvaluationStream::NuClassEvaluationStream(std::string cls, const NuScenes
     : cls_(std::move(cls)), cfg_(config), scratch_dir_(std::move(scratch_dir)) {}
 
 void NuClassEvaluationStream::add(const NuTrackingScene& scene) {
-  std::unordered_set<std::string> tracks;
-  for (const auto& f : scene.gt)
-    for (const auto& b : f)
-      if (b.name == cls_) {
-        ++gt_boxes_;
-        tracks.insert(b.tracking_id);
-      }
-  gt_tracks_ += static_cast<long>(tracks.size());
-
   ClassData data;
   const bool clean = duplicate_.empty();
   index_scene(scene, cls_, cfg_, data, duplicate_);
+  // The class's GT boxes and tracks, as indexed: one object id per distinct instance of the scene.
+  for (const auto& f : data.scenes[0].frames) gt_boxes_ += static_cast<long>(f.oids.size());
+  gt_tracks_ += data.num_objects;
   // A scene with a repeated id is not given to HOTA: finish() throws for such a class anyway.
   if (clean && duplicate_.empty()) hota_.add(hota_frames(data, cfg_));
   if (data.scenes[0].empty()) return;  // no pass counts anything in it
