@@ -15,6 +15,7 @@
 #include "nova/train/on_policy_pairs.hpp"
 #include "nova/train/scratch_model.hpp"
 #include "nova/train/train_config.hpp"
+#include "nova/train/training_checkpoint.hpp"
 #include "nova/train/trainer.hpp"
 
 namespace {
@@ -51,6 +52,9 @@ int run_train(int argc, char** argv) {
   opt.max_steps = args.get_int("max-steps");
   if (opt.checkpoint_every < 0 || opt.max_steps < 0)
     throw nova::Error("--checkpoint-every and --max-steps must be >= 0");
+  // Resuming needs a checkpoint: said before anything is read or written (the scratch model in OUT/init/).
+  if (opt.resume && !nova::train::has_checkpoint(opt.out_dir))
+    throw nova::Error(opt.out_dir + "/checkpoint: no checkpoint to resume");
   opt.distributed = nova::train::distributed_env_from_environment();
   const bool has_init = args.has("init");
   opt.method = has_init ? nova::train::TrainMethod::Lora : nova::train::TrainMethod::Full;

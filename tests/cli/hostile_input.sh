@@ -39,7 +39,10 @@ if "$NOVA" model --help >/dev/null 2>&1; then
   cp -r "$SRC/models/nova-tiny-kitti" "$T/wide_model"
   sed -i 's/"hidden_size": *[0-9]*/"hidden_size": 8192/' "$T/wide_model/config.json"
   check config_vs_checkpoint "config.json: the config implies model.embed_tokens.weight" \
-    "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$T/wide_model" --out "$T/out_config_vs_checkpoint"
+    "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$T/wide_model" --out "$T/out_config_vs_checkpoint"  # Finding 8: --resume with no checkpoint in --out is refused before the scratch model is written
+  # into OUT/init/ (it left 6 MB there).
+  check resume_fresh "out_resume_fresh/checkpoint: no checkpoint to resume" \
+    "$NOVA" train --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --out "$T/out_resume_fresh" --resume
 fi
 
 # Finding 2: the report writers refuse to replace a symlink or a device, before evaluating.

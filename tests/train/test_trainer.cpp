@@ -258,6 +258,24 @@ TEST(Trainer, ResumeEndsAtTheSameWeightsAsAnUninterruptedRun) {
   auto init = model::NovaLm::load(tiny_model_dir());
   EXPECT_FALSE(torch::equal(init->geo->named_parameters()["geo_encoder.mlp.0.weight"],
                             wa.at("head.geo_encoder.mlp.0.weight")));
+  // Issue 14 finding 8: the exported training.json's per-epoch losses cover every step of an epoch
+  // resumed mid-way (it held only the resumed steps' mean), so its history is the uninterrupted run's.
+  auto history = [](const TempDir& d) {
+    return nlohmann::json::parse(read_text_file(d.str("training.json"))).at("history");
+  };
+  ASSERT_EQ(history(a).size(), 2u);
+  EXPECT_EQ(history(b), history(a)) << history(b).dump() << "\n" << history(a).dump();
+  // A finished checkpoint whose exported model was removed exports it again on --resume (it
+  // resumed to "done" and left OUT without a model).
+  const std::string model_bytes = read_text_file(a.str("model.safetensors"));
+  for (const char* f : {"config.json", "model.safetensors", "tokenizer.json", "training.json"})
+    std::filesystem::remove(b.str(f));
+  const TrainResult r4 = train_model(c, kitti_split(), data, {}, ob);
+  EXPECT_TRUE(r4.finished);
+  EXPECT_EQ(r4.global_step, 8);
+  ASSERT_TRUE(std::filesystem::exists(b.str("config.json")));
+  EXPECT_EQ(read_text_file(b.str("model.safetensors")), model_bytes);
+  EXPECT_EQ(history(b), history(a));
 }
 
 // Worker half of the 2-process test: runs only when launched by it (NOVA_DDP_TEST_OUT set).

@@ -197,26 +197,30 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
 
   TrainResult result;
   result.global_step = state.position.global_step;
+  auto export_now = [&] {
+    nlohmann::json summary{{"config", cfg_json}, {"history", state.history},
+                           {"global_step", state.position.global_step},
+                           // What the prompts showed: inference checks it against its preset.
+                           {"class_split", {{"base", split.base()}, {"novel", split.novel()}}}};
+    export_model(options.out_dir, *m, options.method, lc, summary);
+  };
   auto save_all = [&](bool epoch_end) {
     if (rank0) {
       save_checkpoint(options.out_dir, state, *m, opt);
-      if (epoch_end && options.export_model) {
-        nlohmann::json summary{{"config", cfg_json}, {"history", state.history},
-                               {"global_step", state.position.global_step},
-                               // What the prompts showed: inference checks it against its preset.
-                               {"class_split", {{"base", split.base()}, {"novel", split.novel()}}}};
-        export_model(options.out_dir, *m, options.method, lc, summary);
-      }
+      if (epoch_end && options.export_model) export_now();
     }
     dp.barrier();
   };
 
+  bool exported_this_run = false;
   for (int epoch = state.position.epoch; epoch < oc.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto order = miner.epoch_order(epoch, true);
     EpochReport rep;
     rep.epoch = epoch + 1;
-    double sum_loss = 0, sum_ce = 0, sum_mse = 0, sum_n = 0;
+    // Resumed mid-epoch: the sums of the steps done before the checkpoint carry on.
+    double sum_loss = state.epoch_sums.loss, sum_ce = state.epoch_sums.ce, sum_mse = state.epoch_sums.mse,
+           sum_n = state.epoch_sums.pairs;
     char title[32];
     std::snprintf(title, sizeof title, "epoch %d/%d", epoch + 1, oc.epochs);
     ProgressBar bar(title, steps_per_epoch, options.progress && rank0);
@@ -254,6 +258,7 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
       ++state.position.global_step;
       state.position.step_in_epoch = step + 1;
       result.global_step = state.position.global_step;
+      state.epoch_sums = EpochSums{sum_loss, sum_ce, sum_mse, sum_n};
       ++steps_run;
       bar.update(step + 1, static_cast<long>(steps_run * eff), sum_loss / sum_n, sum_ce / sum_n, "ce");
       const bool stop_here = options.max_steps > 0 && state.position.global_step >= options.max_steps &&
@@ -290,9 +295,14 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
                              {"val_pairs", rep.val_pairs}});
     state.position.epoch = epoch + 1;
     state.position.step_in_epoch = 0;
+    state.epoch_sums = EpochSums{};
     save_all(true);
+    exported_this_run = true;
     result.epochs.push_back(rep);
   }
+  // A finished checkpoint whose exported model is missing (deleted, or the run killed between the
+  // checkpoint and the export) exports it now instead of resuming to "done" with nothing in OUT.
+  if (!exported_this_run && rank0 && options.export_model) export_now();
   result.finished = true;
   return result;
 }

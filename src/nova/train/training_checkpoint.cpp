@@ -1,5 +1,7 @@
 #include "nova/train/training_checkpoint.hpp"
 
+#include <cmath>
+
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <filesystem>
@@ -94,6 +96,8 @@ void save_checkpoint(const std::string& out_dir, const CheckpointState& state, m
   js["epoch"] = state.position.epoch;
   js["step_in_epoch"] = state.position.step_in_epoch;
   js["global_step"] = state.position.global_step;
+  js["epoch_sums"] = {{"loss", state.epoch_sums.loss}, {"ce", state.epoch_sums.ce}, {"mse", state.epoch_sums.mse},
+                      {"pairs", state.epoch_sums.pairs}};
   js["optimizer_steps"] = opt.steps();
   js["config"] = state.config;
   js["history"] = state.history;
@@ -130,11 +134,19 @@ CheckpointState load_checkpoint(const std::string& out_dir, const nlohmann::json
     st.position.global_step = js.at("global_step").get<long>();
     st.config = js.at("config");
     st.history = js.at("history");
+    if (js.contains("epoch_sums")) {  // absent in checkpoints written before it was kept: zeros
+      const nlohmann::json& s = js.at("epoch_sums");
+      st.epoch_sums = EpochSums{s.at("loss").get<double>(), s.at("ce").get<double>(), s.at("mse").get<double>(),
+                                s.at("pairs").get<double>()};
+    }
   } catch (const nlohmann::json::exception& e) {
     throw Error(state_path + ": missing or wrong-typed field: " + std::string(e.what()));
   }
   if (st.position.epoch < 0 || st.position.step_in_epoch < 0 || st.position.global_step < 0)
     throw Error(state_path + ": negative position");
+  if (!(std::isfinite(st.epoch_sums.loss) && std::isfinite(st.epoch_sums.ce) && std::isfinite(st.epoch_sums.mse) &&
+        st.epoch_sums.pairs >= 0 && std::isfinite(st.epoch_sums.pairs)))
+    throw Error(state_path + ": epoch_sums: expected finite sums and pairs >= 0");
   if (const std::string d = first_difference(expected_config, st.config, ""); !d.empty())
     throw Error(state_path + ": written by a run with a different training config (" + d +
                 " differs); resume with the same preset and flags, or train into a new --out");

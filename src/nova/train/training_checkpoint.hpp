@@ -2,8 +2,8 @@
 // The resumable state of a training run, kept in OUT/checkpoint/ and replaced atomically (built
 // in OUT/.checkpoint.tmp, then renamed over) so a kill at any moment leaves either the previous
 // checkpoint or the new one, never a mix:
-//   trainer_state.json     position (epoch, step in epoch, global step), the effective config,
-//                          per-epoch history
+//   trainer_state.json     position (epoch, step in epoch, global step), the loss sums of the
+//                          epoch in progress, the effective config, per-epoch history
 //   weights.safetensors    every parameter of the decoder ("lm.<name>") and head ("head.<name>"), f32
 //   optimizer.safetensors  AdamW moments ("exp_avg.<name>", "exp_avg_sq.<name>") and torch's CPU
 //                          generator state ("rng.torch_cpu", U8)
@@ -23,8 +23,15 @@ struct TrainPosition {
   long global_step = 0;
 };
 
+// Sums over the steps done so far of the epoch in progress, so an epoch resumed mid-way reports
+// its loss over all its steps, not only the resumed ones (weights: pairs).
+struct EpochSums {
+  double loss = 0, ce = 0, mse = 0, pairs = 0;
+};
+
 struct CheckpointState {
   TrainPosition position;
+  EpochSums epoch_sums;    // of position.epoch's first step_in_epoch steps
   nlohmann::json config;   // train_config_json of the run that wrote it
   nlohmann::json history = nlohmann::json::array();  // one object per finished epoch
 };
