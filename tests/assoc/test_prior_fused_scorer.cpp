@@ -2,7 +2,8 @@
 // is the prior's tracker bit for bit; the refiner is asked only about cells the prior accepts;
 // hand-computed fused values; the floor keeps accepted cells accepted (float rounding included);
 // the veto rejects (and with suppress_vetoed starts no track); veto_margin spares the cells the
-// prior is sure of; a strong "No" re-ranks the prior's two candidates; bad settings are errors.
+// prior is sure of; a strong "No" re-ranks the prior's two candidates; rescue accepts a rejected
+// cell on a clear "Yes", below every accepted one; bad settings are errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -286,6 +287,74 @@ TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
   EXPECT_FALSE(s.was_evaluated(0, 1));
 }
 
+TEST(PriorFusedScorer, RescueAcceptsARejectedCellOnlyOnAClearYesAndBelowEveryAcceptedOne) {
+  // One car track, three gated cells: p 0.9 (accepted), p 0.3 and p 0.1 (both below the car
+  // threshold 0.4). The refiner says 0.95 to the first rejected one and 0.6 to the second.
+  struct ThreeCellPrior : KinematicScorer {
+    using KinematicScorer::KinematicScorer;
+    void score(const ScoreRequest&, PairScores& s) override {
+      s.set(0, 0, 0.9f);
+      s.set(0, 1, 0.3f);
+      s.set(0, 2, 0.1f);
+    }
+  };
+  auto score = [](PriorFusion f, std::vector<std::pair<int, int>>& asked, PairScores& s) {
+    auto refiner = std::make_unique<TableRefiner>();
+    refiner->p = [](int, double x) { return x < 0.5 ? 1.0 : x < 1.5 ? 0.95 : 0.6; };
+    refiner->asked = &asked;
+    PriorFusedScorer fused(std::make_unique<ThreeCellPrior>(kitti_like()), std::move(refiner), f);
+    Track t;
+    t.id = 1;
+    t.label = "car";
+    const Track* rows[] = {&t};
+    const Detection d[] = {det().at(0, 0), det().at(1, 0), det().at(2, 0)};
+    GateMask g{1, 3, {1, 1, 1}};
+    s.reset(1, 3);
+    fused.score(ScoreRequest{0, rows, std::span<const Detection>(d, 3), &g}, s);
+    return std::make_pair(fused.stats(), fused.run_summary());
+  };
+  std::vector<std::pair<int, int>> asked;
+  PairScores s;
+  // Off (the default): rejected cells are not asked about and keep the prior's p.
+  auto [off, off_line] = score(PriorFusion{0.0, 0.05}, asked, s);
+  EXPECT_EQ(asked, (std::vector<std::pair<int, int>>{{1, 0}}));
+  EXPECT_FLOAT_EQ(s.at(0, 1), 0.3f);
+  EXPECT_EQ(off.rescue_asked, 0);
+  // rescue 0.9: both rejected cells are asked; the 0.95 one becomes the threshold exactly (the
+  // lowest accepted score, below the accepted 0.9), the 0.6 one keeps its rejected p.
+  asked.clear();
+  PriorFusion on{0.0, 0.05};
+  on.rescue = 0.9;
+  auto [st, line] = score(on, asked, s);
+  EXPECT_EQ(asked.size(), 3u);
+  EXPECT_EQ(st.refined, 1);
+  EXPECT_EQ(st.rescue_asked, 2);
+  EXPECT_EQ(st.rescued, 1);
+  EXPECT_FLOAT_EQ(s.at(0, 0), 0.9f);
+  EXPECT_FLOAT_EQ(s.at(0, 1), 0.4f);
+  EXPECT_GE(static_cast<double>(s.at(0, 1)), 0.4);
+  EXPECT_FLOAT_EQ(s.at(0, 2), 0.1f);
+  EXPECT_FLOAT_EQ(s.confidence_at(0, 1), 0.95f);
+  EXPECT_EQ(line, "table scored 1 pairs the kinematic scorer accepted and vetoed 0 (0.0 %), and rescued 1 of 2 it rejected");
+}
+
+TEST(PriorFusedScorer, RescueRecoversATrackThePriorWouldLose) {
+  // A car at x 10 moving +1 m/frame; at frame 2 its box jumps 3 m sideways (GIoU far below the
+  // threshold). The prior starts a new track; a refiner sure it is the same car keeps track 1.
+  const std::vector<Frame> frames = {frame(0, {det().at(10, 0)}), frame(1, {det().at(11, 0)}),
+                                     frame(2, {det().at(12, 3.0)})};
+  KinematicScorer prior(kitti_like());
+  const auto base = run(prior, frames);
+  ASSERT_EQ(base.back().size(), 2u);  // the lost track 1 and a new one
+  PriorFusion on{0.0, 0.05};
+  on.rescue = 0.9;
+  auto f = fused([](int, double) { return 0.99; }, on);
+  const auto got = run(*f, frames);
+  ASSERT_EQ(got.back().size(), 1u);
+  EXPECT_EQ(got.back()[0].track_id, 1);
+  EXPECT_EQ(f->stats().rescued, 1);
+}
+
 TEST(PriorFusedScorer, BadSettingsAreErrors) {
   auto make = [](PriorFusion f) {
     return PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), f);
@@ -295,5 +364,10 @@ TEST(PriorFusedScorer, BadSettingsAreErrors) {
   EXPECT_THROW(make(PriorFusion{0, 1.5}), Error);
   EXPECT_THROW(make(PriorFusion{0, 0.1, -0.1}), Error);
   EXPECT_THROW(make(PriorFusion{0, 0.1, NAN}), Error);
+  PriorFusion bad_rescue;
+  bad_rescue.rescue = 1.5;
+  EXPECT_THROW(make(bad_rescue), Error);
+  bad_rescue.rescue = NAN;
+  EXPECT_THROW(make(bad_rescue), Error);
   EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
 }

@@ -21,6 +21,7 @@ std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.weight >= 0) || !std::isfinite(f.weight)) return "weight: must be >= 0";
   if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
   if (!(f.veto_margin >= 0 && f.veto_margin <= 1)) return "veto_margin: must be in [0, 1]";
+  if (!(f.rescue >= 0 && f.rescue <= 1)) return "rescue: must be in [0, 1]";
   return "";
 }
 
@@ -43,12 +44,22 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refine_mask_.rows = rows;
   refine_mask_.cols = cols;
   refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
+  rescue_cell_.assign(refine_mask_.allowed.size(), 0);
   row_threshold_.resize(static_cast<std::size_t>(rows));
   std::size_t asked = 0;
   for (int r = 0; r < rows; ++r) {
     const double thr = row_threshold_[r] = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
     for (int c = 0; c < cols; ++c) {
-      if (!scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
+      if (!scores.was_evaluated(r, c)) continue;
+      if (!(scores.at(r, c) >= thr)) {
+        // Rejected by the prior but inside the tracker's gate: a rescue question when enabled.
+        if (fusion_.rescue > 0) {
+          const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+          refine_mask_.allowed[i] = rescue_cell_[i] = 1;
+          ++asked;
+        }
+        continue;
+      }
       // Veto only: a cell the veto cannot touch needs no p_yes.
       if (fusion_.weight == 0 && !(margin(scores.at(r, c), thr) <= fusion_.veto_margin)) continue;
       refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
@@ -62,8 +73,18 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
     const double thr = row_threshold_[r];
     for (int c = 0; c < cols; ++c) {
       if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
-      ++stats_.refined;
       const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
+      if (rescue_cell_[static_cast<std::size_t>(r) * cols + c]) {
+        ++stats_.rescue_asked;
+        if (!(q >= fusion_.rescue)) continue;  // the prior's rejection stands
+        ++stats_.rescued;
+        scores.set_confidence(r, c, static_cast<float>(q));
+        float f = static_cast<float>(thr);
+        while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);
+        scores.set(r, c, f);  // accepted, at the lowest accepted score
+        continue;
+      }
+      ++stats_.refined;
       const double m = margin(scores.at(r, c), thr);
       const bool veto = q < fusion_.veto && m <= fusion_.veto_margin;
       scores.set_confidence(r, c, static_cast<float>(q));  // the LM's judgement, kept for hit credit
@@ -89,8 +110,11 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
 std::string PriorFusedScorer::run_summary() const {
   char pct[32];
   std::snprintf(pct, sizeof pct, "%.1f", stats_.vetoed_percent());
-  return refiner_->name() + " scored " + std::to_string(stats_.refined) + " pairs the " + prior_->name() +
-         " scorer accepted and vetoed " + std::to_string(stats_.vetoed) + " (" + pct + " %)";
+  std::string s = refiner_->name() + " scored " + std::to_string(stats_.refined) + " pairs the " + prior_->name() +
+                  " scorer accepted and vetoed " + std::to_string(stats_.vetoed) + " (" + pct + " %)";
+  if (fusion_.rescue > 0)
+    s += ", and rescued " + std::to_string(stats_.rescued) + " of " + std::to_string(stats_.rescue_asked) + " it rejected";
+  return s;
 }
 
 }  // namespace nova

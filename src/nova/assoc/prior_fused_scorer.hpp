@@ -41,6 +41,13 @@ struct PriorFusion {
   // a vetoed true continuation restarts its object under a new id (an IDS); with it the object
   // waits a frame for its track (docs/experiments/lm_tracking.md).
   bool suppress_vetoed = false;
+  // Ours: a cell inside the tracker's gate that the prior rejects is asked about too, and one the
+  // refiner calls the same object with p_refiner >= rescue becomes feasible at the prior's
+  // threshold (the lowest accepted score, so every cell the prior accepts outranks it). 0 = off
+  // (the prior's rejections stand). For a jittery Novel box a metre beyond the prior's distance or
+  // GIoU threshold, or a track coasting through the detector's misses, the geometry says no where
+  // the history may still say yes.
+  double rescue = 0;
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);
@@ -60,6 +67,8 @@ using RefinedCellObserver = std::function<void(const RefinedCell&)>;
 struct PriorFusionStats {
   std::int64_t refined = 0;  // cells scored by the refiner
   std::int64_t vetoed = 0;   // of those, made infeasible
+  std::int64_t rescue_asked = 0;  // cells the prior rejected that the refiner was asked about
+  std::int64_t rescued = 0;       // of those, made feasible
   double vetoed_percent() const { return refined > 0 ? 100.0 * static_cast<double>(vetoed) / refined : 0.0; }
 };
 
@@ -74,7 +83,8 @@ class PriorFusedScorer : public PairScorer {
     return prior_->yes_threshold(track_label);
   }
 
-  // "lm scored 1234 pairs the kinematic scorer accepted and vetoed 10 (0.8 %)".
+  // "lm scored 1234 pairs the kinematic scorer accepted and vetoed 10 (0.8 %)" (with rescue:
+  // ", and rescued 5 of 300 it rejected").
   std::string run_summary() const override;
 
   const PriorFusionStats& stats() const { return stats_; }
@@ -89,6 +99,7 @@ class PriorFusedScorer : public PairScorer {
   PriorFusion fusion_;
   PriorFusionStats stats_;
   GateMask refine_mask_;   // cells the refiner is asked about
+  std::vector<std::uint8_t> rescue_cell_;  // of those, 1 = the prior rejected it (a rescue question)
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
   RefinedCellObserver observer_;

@@ -18,7 +18,9 @@
 //       veto: 0.08                 #   weight > 0 shrinks the kinematic margin above its threshold by
 //       veto_margin: 1             #   weight · (1 − p_yes); the veto applies only where that margin
 //       suppress_vetoed: false     #   is <= veto_margin; suppress_vetoed: a vetoed detection left
-//                                  #   unmatched starts no track (assoc/prior_fused_scorer.hpp). The tracker
+//       rescue: 0                  #   unmatched starts no track; rescue > 0: a gated pair the kinematic
+//                                  #   scorer rejects is accepted when p_yes >= rescue, below every pair
+//                                  #   it accepts (assoc/prior_fused_scorer.hpp). The tracker
 //                                  #   settings are then the kinematic scorer's (tracker: +
 //                                  #   kinematic.tracker:), with lm.tracker: on top.
 //     tracker: {...}               # overrides of the tracker section for this scorer
