@@ -38,7 +38,9 @@ build/apps/nova/nova track --config configs/nuscenes.yaml --data $SIM/nus --dete
 cp $SIM/nus_res/tracking_submission.json $C/nuscenes_submission/0
 for t in $SIM/nus/*/*.json; do head -c 3000 "$t" > $C/nuscenes_tables/$(basename "$t"); done
 build/apps/nova/nova simulate --preset configs/sim/v2x.yaml --format v2x --scenes 1 --out $SIM/v2x --quiet > /dev/null 2>&1 || true
-find $SIM/v2x -name '*.json' | head -20 | while read -r f; do head -c 3000 "$f" > $C/v2x/$(basename "$(dirname "$f")")_$(basename "$f"); done
+# The first 20 files (sorted; a `find | head` pipe would end in SIGPIPE under pipefail once there are more).
+mapfile -t v2x_files < <(find $SIM/v2x -name '*.json' | sort)
+for f in "${v2x_files[@]:0:20}"; do head -c 3000 "$f" > $C/v2x/$(basename "$(dirname "$f")")_$(basename "$f"); done
 cp configs/*.yaml configs/sim/*.yaml $C/preset/ 2>/dev/null || true
 for t in safetensors tokenizer; do mkdir -p $C/$t; cp fuzz/corpus/$t/* $C/$t/ 2>/dev/null || true; done
 
