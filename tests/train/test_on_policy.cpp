@@ -130,3 +130,30 @@ TEST(OnPolicyPairs, MinerDrawsThemAtTheirRatio) {
   MiningConfig off;
   EXPECT_EQ(count(off, true).first, 0);                 // ratio 0: none drawn
 }
+
+TEST(OnPolicyPairs, GatedCellsAddThePairsTheKinematicScorerRejects) {
+  // train.on_policy_cells: gated records every gated cell the scorer evaluated: the accepted
+  // ones (the same pairs, in the same order, as `accepted`) and those below its threshold.
+  std::vector<Sequence> seqs = {side_by_side()};
+  tie_sequence_to_gt(seqs[0], MatchMetric::Iou3d, 0.25, 2.0);
+  ScorerSetup a = kinematic_setup(), g = kinematic_setup();
+  OnPolicyStats sa, sg;
+  const auto accepted = collect_on_policy_pairs(seqs, a, &sa);
+  const auto gated = collect_on_policy_pairs(seqs, g, &sg, /*gated=*/true);
+  ASSERT_GT(gated.size(), accepted.size());
+  EXPECT_EQ(sg.pairs, static_cast<long>(gated.size()));
+  std::size_t k = 0;
+  for (const PairSample& p : gated) {
+    const bool is_accepted = k < accepted.size() && accepted[k].frame == p.frame &&
+                             accepted[k].candidate.box.x == p.candidate.box.x &&
+                             accepted[k].candidate.box.y == p.candidate.box.y &&
+                             accepted[k].history.back().box.y == p.history.back().box.y;
+    if (is_accepted) ++k;
+    EXPECT_EQ(p.same, p.history.back().gt_id >= 0 && p.candidate.gt_id == p.history.back().gt_id);
+  }
+  EXPECT_EQ(k, accepted.size());  // the accepted pairs are a subsequence of the gated ones
+  // Every true continuation is accepted here; the extra pairs are all negatives (far clutter,
+  // the other car's track), which the rescue question must learn to refuse.
+  EXPECT_EQ(sg.same, sa.same);
+  EXPECT_GT(sg.pairs - sg.same, sa.pairs - sa.same);
+}

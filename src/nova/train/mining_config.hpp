@@ -34,6 +34,11 @@ struct MiningConfig {
   // the training sequences (train/on_policy_pairs.hpp), labelled by GT identity; drawn at this ratio
   // among the kinds when the trainer was given any.
   double ratio_on_policy = 0.0;
+  // Which of the tracker's cells become on-policy pairs: those its kinematic scorer accepts (what
+  // the LM's veto is asked about), or every cell inside the tracker's gate (also what
+  // lm.kinematic_prior.rescue asks about: pairs the prior rejects).
+  enum class OnPolicyCells { Accepted, Gated };
+  OnPolicyCells on_policy_cells = OnPolicyCells::Accepted;
   int hard_k = 3;                   // hard negative: uniform among the k nearest other identities
   double local_radius = 4.0;        // [m] local negative: any other identity within this centre distance
   double jitter_centre = 0.2;       // [m] σ on each centre axis (positives)

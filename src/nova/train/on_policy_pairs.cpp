@@ -7,10 +7,12 @@
 namespace nova::train {
 namespace {
 
-// The wrapped scorer in every hook; after its score() records the cells it accepts.
+// The wrapped scorer in every hook; after its score() records the cells it accepts (gated: every
+// gated cell it evaluated).
 class RecordingScorer : public ForwardingScorer {
  public:
-  RecordingScorer(PairScorer& inner, std::vector<PairSample>& out) : ForwardingScorer(inner), out_(out) {}
+  RecordingScorer(PairScorer& inner, std::vector<PairSample>& out, bool gated)
+      : ForwardingScorer(inner), out_(out), gated_(gated) {}
 
   void set_sequence(std::size_t index, const Sequence* seq) {
     index_ = index;
@@ -23,7 +25,7 @@ class RecordingScorer : public ForwardingScorer {
       const Track& t = *req.tracks[r];
       const double thr = inner().yes_threshold(t.label).value_or(0.5);
       for (int c = 0; c < static_cast<int>(req.detections.size()); ++c) {
-        if (!req.gate->at(r, c) || !scores.was_evaluated(r, c) || !(scores.at(r, c) >= thr)) continue;
+        if (!req.gate->at(r, c) || !scores.was_evaluated(r, c) || (!gated_ && !(scores.at(r, c) >= thr))) continue;
         PairSample s;
         s.history = t.history;
         s.candidate = req.detections[c];
@@ -45,14 +47,15 @@ class RecordingScorer : public ForwardingScorer {
   std::vector<PairSample>& out_;
   std::size_t index_ = 0;
   const Sequence* seq_ = nullptr;
+  bool gated_ = false;
 };
 
 }  // namespace
 
 std::vector<PairSample> collect_on_policy_pairs(const std::vector<Sequence>& sequences, ScorerSetup& setup,
-                                                OnPolicyStats* stats) {
+                                                OnPolicyStats* stats, bool gated) {
   std::vector<PairSample> out;
-  RecordingScorer recorder(*setup.scorer, out);
+  RecordingScorer recorder(*setup.scorer, out, gated);
   Tracker tracker(setup.tracker, recorder);
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     recorder.set_sequence(i, &sequences[i]);

@@ -70,6 +70,10 @@ const ConfigKeys<T>& train_keys() {
                  "a history older than this before the candidate is a dead track [frames]"),
       block_key<T>("ratios", [](T& c) -> M& { return c.mining; }, ratio_keys(),
                    "how often each kind of pair is drawn (normalised)"),
+      enum_key<T, M::OnPolicyCells>("on_policy_cells", [](T& c) -> M::OnPolicyCells& { return c.mining.on_policy_cells; },
+                                    {{"accepted", M::OnPolicyCells::Accepted}, {"gated", M::OnPolicyCells::Gated}},
+                                    "on-policy pairs: the cells the kinematic scorer accepts, or every cell inside the "
+                                    "tracker's gate (for lm.kinematic_prior.rescue; ours)"),
       int_key<T>("hard_k", [](T& c) -> int& { return c.mining.hard_k; }, 1,
                  "a hard negative is drawn among this many nearest other identities"),
       number_key<T>("local_radius", [](T& c) -> double& { return c.mining.local_radius; }, -kNoMax, kNoMax,
@@ -192,6 +196,7 @@ nlohmann::json train_config_json(const TrainConfig& c, TrainMethod method) {
   // existed keep their record (a resume compares it).
   if (c.mining.geometry == model::GeometryMode::BoxToken) j.erase("geometry");
   if (!c.mining.discard_novel) j.erase("discard_novel");
+  if (c.mining.on_policy_cells == MiningConfig::OnPolicyCells::Accepted) j.erase("on_policy_cells");
   j["method"] = method == TrainMethod::Lora ? "lora" : "full";
   if (method == TrainMethod::Lora) {
     j["lora"] = to_json(optim_keys().values(c.lora_optim));
