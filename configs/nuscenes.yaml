@@ -58,10 +58,12 @@ lm:
   threads: 1                 # torch threads (0 = all cores)
   max_tokens_per_forward: 6144
   max_candidates_per_row: 48
-  # The LM refines the kinematic scorer (assoc/prior_fused_scorer.hpp): asked only about the pairs
-  # the kinematic scorer accepts, a clear "No" (p_yes < veto) makes the pair infeasible.
+  # The LM refines the kinematic scorer (assoc/prior_fused_scorer.hpp): of the pairs the kinematic
+  # scorer accepts, a clear "No" (p_yes < veto) makes the pair infeasible; of the pairs inside the
+  # tracker's gate that it rejects, p_yes >= rescue makes the pair feasible, ranked below every
+  # accepted one (ours; chosen on simulator seed 205, docs/experiments/crossval.md; 0 = veto only).
   # `tracker: {hit_credit: p_yes}` would credit each match's hit by its p_yes (docs/experiments/crossval.md).
-  kinematic_prior: {weight: 0, veto: 0.2, veto_margin: 1, suppress_vetoed: false}
+  kinematic_prior: {weight: 0, veto: 0.2, veto_margin: 1, suppress_vetoed: false, rescue: 0.5}
 
 # Training the open-vocabulary model on simulated scenes (nova simulate --preset
 # configs/sim/nuscenes.yaml --format nuscenes): detections tied to GT by BEV centre distance (any label),
@@ -74,6 +76,8 @@ train:
   history_length: 3
   ratios: {positive: 0.5, hard: 0.4, local: 0.0, random: 0.1, on_policy: 1.0}  # on_policy: the pairs the
                              # kinematic tracker asks about on the training scenes (ours; 0 = the release)
+  on_policy_cells: gated     # ours: every pair inside the tracker's gate, also those the kinematic scorer
+                             # rejects (what lm.kinematic_prior.rescue asks the model about)
   hard_k: 3
   jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
   hybrid_prompting: true
