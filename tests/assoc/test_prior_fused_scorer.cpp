@@ -336,6 +336,14 @@ TEST(PriorFusedScorer, RescueAcceptsARejectedCellOnlyOnAClearYesAndBelowEveryAcc
   EXPECT_FLOAT_EQ(s.at(0, 2), 0.1f);
   EXPECT_FLOAT_EQ(s.confidence_at(0, 1), 0.95f);
   EXPECT_EQ(line, "table scored 1 pairs the kinematic scorer accepted and vetoed 0 (0.0 %), and rescued 1 of 2 it rejected");
+  // rescue_distance 1.5 m: the track's prediction is at the origin, so the cell 2 m away is not
+  // even asked about; the one 1 m away still is.
+  asked.clear();
+  on.rescue_distance = 1.5;
+  auto [near, near_line] = score(on, asked, s);
+  EXPECT_EQ(asked, (std::vector<std::pair<int, int>>{{1, 0}, {1, 1}}));
+  EXPECT_EQ(near.rescue_asked, 1);
+  EXPECT_EQ(near.rescued, 1);
 }
 
 TEST(PriorFusedScorer, RescueRecoversATrackThePriorWouldLose) {
@@ -369,5 +377,8 @@ TEST(PriorFusedScorer, BadSettingsAreErrors) {
   EXPECT_THROW(make(bad_rescue), Error);
   bad_rescue.rescue = NAN;
   EXPECT_THROW(make(bad_rescue), Error);
+  PriorFusion bad_distance;
+  bad_distance.rescue_distance = -1;
+  EXPECT_THROW(make(bad_distance), Error);
   EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
 }

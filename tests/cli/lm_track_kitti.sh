@@ -37,7 +37,7 @@ track_and_check() {
 # Measured at commit on 0011 + 0017, with track-mean output scores (the kinematic tracker: Car
 # 88.64, Pedestrian 80.73, Cyclist 47.45): default Car 89.02, Pedestrian 80.73, Cyclist 47.45;
 # motion-gated 88.76, 80.72, 47.50.
-track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false, rescue: 0}" "Car 88.8" "Pedestrian 80.0" "Cyclist 45.0"
+track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false, rescue: 0, rescue_distance: 0}" "Car 88.8" "Pedestrian 80.0" "Cyclist 45.0"
 grep -q "output_score: track_mean" "$tmp/track.txt" || fail "configs/kitti.yaml: track-mean output scores not in effect"
 cp "$tmp/eval.txt" "$tmp/eval_lm.txt"
 # The default LM setting is at or above the kinematic scorer on every class of this subset.

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "nova/core/error.hpp"
+#include "nova/core/iou.hpp"
 
 namespace nova {
 namespace {
@@ -22,6 +23,7 @@ std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
   if (!(f.veto_margin >= 0 && f.veto_margin <= 1)) return "veto_margin: must be in [0, 1]";
   if (!(f.rescue >= 0 && f.rescue <= 1)) return "rescue: must be in [0, 1]";
+  if (!(f.rescue_distance >= 0) || !std::isfinite(f.rescue_distance)) return "rescue_distance: must be >= 0";
   return "";
 }
 
@@ -53,7 +55,9 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (!scores.was_evaluated(r, c)) continue;
       if (!(scores.at(r, c) >= thr)) {
         // Rejected by the prior but inside the tracker's gate: a rescue question when enabled.
-        if (fusion_.rescue > 0) {
+        if (fusion_.rescue > 0 &&
+            (fusion_.rescue_distance == 0 ||
+             centre_distance_bev(req.tracks[r]->predicted, req.detections[c].box) <= fusion_.rescue_distance)) {
           const std::size_t i = static_cast<std::size_t>(r) * cols + c;
           refine_mask_.allowed[i] = rescue_cell_[i] = 1;
           ++asked;

@@ -48,6 +48,10 @@ struct PriorFusion {
   // GIoU threshold, or a track coasting through the detector's misses, the geometry says no where
   // the history may still say yes.
   double rescue = 0;
+  // Rescue only pairs whose bird's-eye-view centre distance from the track's prediction is at most
+  // this [m]; 0 = every gated pair (where the tracker has no gate, e.g. the KITTI presets, every
+  // pair of the class would otherwise be a rescue question).
+  double rescue_distance = 0;
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);

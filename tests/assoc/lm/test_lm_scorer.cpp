@@ -115,7 +115,7 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(kitti.kinematic_prior->veto_margin, 1.0);  // the veto applies at every margin
   EXPECT_FALSE(kitti.kinematic_prior->suppress_vetoed);
   EXPECT_NE(
-      format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false, rescue: 0}"),
+      format_lm_config(kitti).find("kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false, rescue: 0, rescue_distance: 0}"),
       std::string::npos);
   // The faithful and motion-gated presets run the LM alone.
   for (const char* name : {"/configs/kitti_nova_release.yaml", "/configs/kitti_lm_motion_gated.yaml"})

@@ -51,6 +51,8 @@ const ConfigKeys<F>& prior_keys() {
                   "a vetoed detection left unmatched starts no track"),
       number_key<F>("rescue", [](F& f) -> double& { return f.rescue; }, 0, 1,
                     "ours: a gated pair the kinematic scorer rejects is accepted when p_yes >= this; 0 = off"),
+      number_key<F>("rescue_distance", [](F& f) -> double& { return f.rescue_distance; }, 0, kNoMax,
+                    "[m] rescue only pairs this close (BEV centre distance to the track's prediction); 0 = every gated pair"),
   };
   return keys;
 }
@@ -71,7 +73,7 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   if (n) lm_keys().apply(n, path, "lm", c);
   if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
     const std::string where = "lm.kinematic_prior";
-    if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin, suppress_vetoed, rescue}");
+    if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin, suppress_vetoed, rescue, rescue_distance}");
     check_known_keys(kp, path, where, prior_keys().names());
     PriorFusion f;
     prior_keys().apply(kp, path, where, f);
