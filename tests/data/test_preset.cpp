@@ -31,6 +31,16 @@ TEST(Preset, ADuplicateKeyIsAnErrorNamingItsLine) {
   EXPECT_EQ(nova::testing::error_of([&] { load_preset(nested); }), nested + ":6: duplicate key 'tracker.max_age'");
 }
 
+// Found by fuzz_preset: a key that is itself a list (YAML's `? [a, b]`) escaped the readers as
+// yaml-cpp's bad-conversion exception and aborted the program.
+TEST(Preset, AKeyThatIsNotAPlainNameIsAnErrorNamingItsLine) {
+  nova::testing::ScratchDir d("preset");
+  const std::string top = d.write("top.yaml", std::string(kMinimal) + "? [tracker, kinematic]\n: 1\n");
+  EXPECT_EQ(nova::testing::error_of([&] { load_preset(top); }), top + ":3: a key is not a plain name");
+  const std::string nested = d.write("nested.yaml", std::string(kMinimal) + "tracker:\n  ? {max_age: 2}\n  : 1\n");
+  EXPECT_EQ(nova::testing::error_of([&] { load_preset(nested); }), nested + ":4: a key in 'tracker' is not a plain name");
+}
+
 TEST(Preset, ADirectoryOrAMissingFileIsNamed) {
   nova::testing::ScratchDir d("preset");
   EXPECT_EQ(nova::testing::error_of([&] { load_preset(d.path.string()); }),

@@ -29,12 +29,18 @@ void check_known_keys(const YAML::Node& node, const std::string& path, const std
 
 namespace {
 // yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a preset that
-// sets `tracker:` twice would run with half of what it says. Line numbers are 1-based.
+// sets `tracker:` twice would run with half of what it says. Keys must be plain names. Line
+// numbers are 1-based.
 void reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& where) {
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(complex key)";
+      // A key that is a mapping, a list or empty (YAML's `? [a, b]` form) names no setting, and
+      // every reader after this one takes keys as strings (found by fuzz_preset).
+      if (!kv.first.IsScalar())
+        throw error_at(path, kv.first.Mark().line + 1,
+                       (where.empty() ? std::string("a key") : "a key in '" + where + "'") + " is not a plain name");
+      const std::string key = kv.first.Scalar();
       const std::string at = where.empty() ? key : where + "." + key;
       if (!seen.insert(key).second)
         throw error_at(path, kv.first.Mark().line + 1, "duplicate key '" + at + "'");
