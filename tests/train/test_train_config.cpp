@@ -33,7 +33,8 @@ TrainConfig from_preset(const std::string& name) {
 }  // namespace
 
 // Checkpoints hold this record and refuse a resume under another: its keys, types and values are
-// those of the hand-written record the tables replaced.
+// those of the hand-written record the tables replaced (nuscenes.yaml's on_policy_cells: gated is
+// recorded because it is not the default; the default is left out, so older checkpoints resume).
 TEST(TrainConfigKeys, TheJsonRecordIsTheOneCheckpointsHold) {
   EXPECT_EQ(
       train_config_json(from_preset("kitti.yaml"), TrainMethod::Lora).dump(),
@@ -50,7 +51,7 @@ TEST(TrainConfigKeys, TheJsonRecordIsTheOneCheckpointsHold) {
       R"({"detector":"sim_ov","geometry_frame":"absolute","gt_score":1.0,"hard_k":3,"history_length":3,)"
       R"("hybrid_prompting":true,"jitter":{"centre":0.2,"size":0.02,"yaw":0.02},"local_radius":4.0,)"
       R"("match":{"distance":2.0,"iou":0.25,"metric":"centre_distance","same_class":false},"max_history_gap":4,)"
-      R"("method":"full","ratios":{"hard":0.4,"local":0.0,"on_policy":1.0,"positive":0.5,"random":0.1},)"
+      R"("method":"full","on_policy_cells":"gated","ratios":{"hard":0.4,"local":0.0,"on_policy":1.0,"positive":0.5,"random":0.1},)"
       R"("scratch":{"accumulation":2,"arch":{"hidden_size":128,"intermediate_size":256,"num_heads":4,"num_kv_heads":2,)"
       R"("num_layers":2,"vocab_size":1000},"batch":16,"clip":1.0,"epochs":8,"lr_head":0.001,"lr_lm":0.001,)"
       R"("max_samples_per_epoch":7200,"quality_weight":1.0,"warmup":0.1,"weight_decay":0.0},"seed":0,)"
