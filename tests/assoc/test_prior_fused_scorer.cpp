@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "nova/assoc/kinematic_scorer.hpp"
 #include "nova/assoc/pair_log.hpp"
@@ -78,6 +79,41 @@ std::unique_ptr<PriorFusedScorer> fused(std::function<double(int, double)> p, Pr
   refiner->p = std::move(p);
   refiner->asked = asked;
   return std::make_unique<PriorFusedScorer>(std::make_unique<KinematicScorer>(kitti_like()), std::move(refiner), f);
+}
+
+// A prior with a fixed p for each column of its one row (the kinematic scorer's thresholds).
+struct FixedRowPrior : KinematicScorer {
+  std::vector<float> p;
+  FixedRowPrior(std::vector<float> row) : KinematicScorer(kitti_like()), p(std::move(row)) {}
+  void score(const ScoreRequest&, PairScores& s) override {
+    for (int c = 0; c < static_cast<int>(p.size()); ++c) s.set(0, c, p[c]);
+  }
+};
+
+struct RowResult {
+  PriorFusionStats stats;
+  std::string summary;
+};
+
+// One car track (id 1, prediction at the origin) against one detection per prior p, at x = 0, 1,
+// 2, …; the refiner answers q(track id, x). Fills `s` and `asked` (the cells the refiner was asked).
+RowResult score_car_row(std::vector<float> prior_p, std::function<double(int, double)> q, PriorFusion f,
+                        std::vector<std::pair<int, int>>& asked, PairScores& s) {
+  const int n = static_cast<int>(prior_p.size());
+  auto refiner = std::make_unique<TableRefiner>();
+  refiner->p = std::move(q);
+  refiner->asked = &asked;
+  PriorFusedScorer fused(std::make_unique<FixedRowPrior>(std::move(prior_p)), std::move(refiner), f);
+  Track t;
+  t.id = 1;
+  t.label = "car";
+  const Track* rows[] = {&t};
+  std::vector<Detection> d;
+  for (int c = 0; c < n; ++c) d.push_back(det().at(c, 0));
+  GateMask g{1, n, std::vector<std::uint8_t>(static_cast<std::size_t>(n), 1)};
+  s.reset(1, n);
+  fused.score(ScoreRequest{0, rows, std::span<const Detection>(d), &g}, s);
+  return {fused.stats(), fused.run_summary()};
 }
 
 }  // namespace
@@ -241,27 +277,8 @@ TEST(PriorFusedScorer, VetoRejectsAndAStrongNoReRanks) {
 TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
   // One car track, two candidates the prior accepts: p 0.45 (margin (0.45 − 0.4) / 0.6 = 0.083,
   // boxes that barely overlap) and p 0.9 (margin 0.833). The refiner says "No" (0.1) to both.
-  struct TwoCellPrior : KinematicScorer {
-    using KinematicScorer::KinematicScorer;
-    void score(const ScoreRequest&, PairScores& s) override {
-      s.set(0, 0, 0.45f);
-      s.set(0, 1, 0.9f);
-    }
-  };
   auto score = [](PriorFusion f, std::vector<std::pair<int, int>>& asked, PairScores& s) {
-    auto refiner = std::make_unique<TableRefiner>();
-    refiner->p = [](int, double) { return 0.1; };
-    refiner->asked = &asked;
-    PriorFusedScorer fused(std::make_unique<TwoCellPrior>(kitti_like()), std::move(refiner), f);
-    Track t;
-    t.id = 1;
-    t.label = "car";
-    const Track* rows[] = {&t};
-    const Detection d[] = {det().at(0, 0), det().at(1, 0)};
-    GateMask g{1, 2, {1, 1}};
-    s.reset(1, 2);
-    fused.score(ScoreRequest{0, rows, std::span<const Detection>(d, 2), &g}, s);
-    return fused.stats();
+    return score_car_row({0.45f, 0.9f}, [](int, double) { return 0.1; }, f, asked, s).stats;
   };
   std::vector<std::pair<int, int>> asked;
   PairScores s;
@@ -290,28 +307,10 @@ TEST(PriorFusedScorer, VetoMarginSparesCellsThePriorIsSureOf) {
 TEST(PriorFusedScorer, RescueAcceptsARejectedCellOnlyOnAClearYesAndBelowEveryAcceptedOne) {
   // One car track, three gated cells: p 0.9 (accepted), p 0.3 and p 0.1 (both below the car
   // threshold 0.4). The refiner says 0.95 to the first rejected one and 0.6 to the second.
-  struct ThreeCellPrior : KinematicScorer {
-    using KinematicScorer::KinematicScorer;
-    void score(const ScoreRequest&, PairScores& s) override {
-      s.set(0, 0, 0.9f);
-      s.set(0, 1, 0.3f);
-      s.set(0, 2, 0.1f);
-    }
-  };
   auto score = [](PriorFusion f, std::vector<std::pair<int, int>>& asked, PairScores& s) {
-    auto refiner = std::make_unique<TableRefiner>();
-    refiner->p = [](int, double x) { return x < 0.5 ? 1.0 : x < 1.5 ? 0.95 : 0.6; };
-    refiner->asked = &asked;
-    PriorFusedScorer fused(std::make_unique<ThreeCellPrior>(kitti_like()), std::move(refiner), f);
-    Track t;
-    t.id = 1;
-    t.label = "car";
-    const Track* rows[] = {&t};
-    const Detection d[] = {det().at(0, 0), det().at(1, 0), det().at(2, 0)};
-    GateMask g{1, 3, {1, 1, 1}};
-    s.reset(1, 3);
-    fused.score(ScoreRequest{0, rows, std::span<const Detection>(d, 3), &g}, s);
-    return std::make_pair(fused.stats(), fused.run_summary());
+    const RowResult r = score_car_row(
+        {0.9f, 0.3f, 0.1f}, [](int, double x) { return x < 0.5 ? 1.0 : x < 1.5 ? 0.95 : 0.6; }, f, asked, s);
+    return std::make_pair(r.stats, r.summary);
   };
   std::vector<std::pair<int, int>> asked;
   PairScores s;
