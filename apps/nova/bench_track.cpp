@@ -92,10 +92,16 @@ int run_bench_track(int argc, char** argv) {
   std::printf("  %-52s %8.1f frames/s  %7.1f pairs/frame  (%ld frames, %.2f s)\n",
               ("preset settings (" + setup.scorer->name() + ")").c_str(), main_run.fps(),
               main_run.pairs_per_frame(), main_run.frames, main_run.seconds);
-  if (fused)
+  if (fused) {
+    const double per_frame = main_run.frames > 0 ? 1.0 / static_cast<double>(main_run.frames) : 0.0;
     std::printf("  %-52s %8.1f pairs/frame scored by %s, %.1f%% of them vetoed\n", "",
-                main_run.frames > 0 ? static_cast<double>(fused->stats().refined) / main_run.frames : 0.0,
-                fused->refiner().name().c_str(), fused->stats().vetoed_percent());
+                static_cast<double>(fused->stats().refined) * per_frame, fused->refiner().name().c_str(),
+                fused->stats().vetoed_percent());
+    if (fused->stats().rescue_asked > 0)  // lm.kinematic_prior.rescue: the pairs the prior rejected
+      std::printf("  %-52s %8.1f rejected pairs/frame asked about, %.1f%% of them rescued\n", "",
+                  static_cast<double>(fused->stats().rescue_asked) * per_frame,
+                  100.0 * static_cast<double>(fused->stats().rescued) / static_cast<double>(fused->stats().rescue_asked));
+  }
   std::fflush(stdout);
 
   const double base_s = args.get_double("baseline-seconds");
