@@ -27,3 +27,15 @@ if(TARGET nova_python)
   set_tests_properties(python_bindings PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NOVA_BIN=$<TARGET_FILE:nova>;NOVA_SRC=${CMAKE_SOURCE_DIR};NOVA_SHARED_DATA=${NOVA_SHARED_DATA_DIR}")
 endif()
+# A sanitizer build (-DNOVA_SANITIZE): three tests cannot run as they are. Debian's python3 and the
+# example project built against an installed nova are not instrumented, and an uninstrumented
+# program that loads the sanitized libraries crashes before any nova code runs (the ASan runtime
+# must come first); ASan's quarantine and shadow memory make peak RSS grow with everything
+# allocated, so the streaming-memory bounds measure the sanitizer, not nova.
+if(NOVA_SANITIZE)
+  foreach(t cli_installed_package cli_streaming_memory python_bindings)
+    if(TEST ${t})
+      set_tests_properties(${t} PROPERTIES DISABLED TRUE)
+    endif()
+  endforeach()
+endif()
