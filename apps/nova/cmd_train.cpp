@@ -132,13 +132,12 @@ int run_train(int argc, char** argv) {
     nova::ScorerSetup kinematic = nova::make_kinematic_scorer(nova::ScorerContext{preset, {}});
     kinematic.tracker.history_length = config.mining.history_length;
     nova::train::OnPolicyStats st;
-    opt.on_policy = nova::train::collect_on_policy_pairs(
-        tied, kinematic, &st, config.mining.on_policy_cells == nova::train::MiningConfig::OnPolicyCells::Gated);
+    const bool gated = config.mining.on_policy_cells == nova::train::MiningConfig::OnPolicyCells::Gated;
+    opt.on_policy = nova::train::collect_on_policy_pairs(tied, kinematic, &st, gated);
     if (opt.distributed.rank == 0)
       std::fprintf(stderr, "# on-policy pairs (kinematic tracker on the train sequences, %s cells): %ld, %ld true continuations, "
                            "drawn at ratio %g\n",
-                   config.mining.on_policy_cells == nova::train::MiningConfig::OnPolicyCells::Gated ? "gated" : "accepted",
-                   st.pairs, st.same, config.mining.ratio_on_policy);
+                   gated ? "gated" : "accepted", st.pairs, st.same, config.mining.ratio_on_policy);
     if (opt.on_policy.empty()) throw nova::Error("train.ratios.on_policy > 0 but the tracker asked no pair");
   }
   const auto result = nova::train::train_model(config, preset.split, std::move(train_seqs), std::move(val_seqs), opt);

@@ -16,6 +16,13 @@ double margin(double p_prior, double thr) {
   return room > 0 ? (p_prior - thr) / room : 1.0;
 }
 
+// `value` as a float that is still >= thr (float rounding must not drop an accepted cell).
+float at_least(double value, double thr) {
+  float f = static_cast<float>(value);
+  while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);
+  return f;
+}
+
 }  // namespace
 
 std::string prior_fusion_error(const PriorFusion& f) {
@@ -46,7 +53,6 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refine_mask_.rows = rows;
   refine_mask_.cols = cols;
   refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
-  rescue_cell_.assign(refine_mask_.allowed.size(), 0);
   row_threshold_.resize(static_cast<std::size_t>(rows));
   std::size_t asked = 0;
   for (int r = 0; r < rows; ++r) {
@@ -58,8 +64,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
         if (fusion_.rescue > 0 &&
             (fusion_.rescue_distance == 0 ||
              centre_distance_bev(req.tracks[r]->predicted, req.detections[c].box) <= fusion_.rescue_distance)) {
-          const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-          refine_mask_.allowed[i] = rescue_cell_[i] = 1;
+          refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
           ++asked;
         }
         continue;
@@ -78,14 +83,14 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
     for (int c = 0; c < cols; ++c) {
       if (!refine_mask_.at(r, c) || !refined_.was_evaluated(r, c)) continue;
       const double q = std::clamp(static_cast<double>(refined_.at(r, c)), 0.0, 1.0);
-      if (rescue_cell_[static_cast<std::size_t>(r) * cols + c]) {
+      // A cell is changed only at its own visit, so its p is still the prior's here: below the
+      // threshold, it was asked as a rescue question.
+      if (!(scores.at(r, c) >= thr)) {
         ++stats_.rescue_asked;
         if (!(q >= fusion_.rescue)) continue;  // the prior's rejection stands
         ++stats_.rescued;
         scores.set_confidence(r, c, static_cast<float>(q));
-        float f = static_cast<float>(thr);
-        while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);
-        scores.set(r, c, f);  // accepted, at the lowest accepted score
+        scores.set(r, c, at_least(thr, thr));  // accepted, at the lowest accepted score
         continue;
       }
       ++stats_.refined;
@@ -103,10 +108,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (fusion_.weight == 0) continue;  // veto only: the prior's p stays exactly as it was
       // The prior's margin above its threshold, as a fraction of the room up to 1, shrinks by
       // weight · (1 − q) but stays >= 0: the refiner re-ranks, and only the veto rejects.
-      const double fused = thr + std::max(0.0, m - fusion_.weight * (1.0 - q)) * (1.0 - thr);
-      float f = static_cast<float>(fused);
-      while (static_cast<double>(f) < thr) f = std::nextafter(f, 2.0f);  // float rounding must not drop it
-      scores.set(r, c, f);
+      scores.set(r, c, at_least(thr + std::max(0.0, m - fusion_.weight * (1.0 - q)) * (1.0 - thr), thr));
     }
   }
 }

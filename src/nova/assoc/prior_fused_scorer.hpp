@@ -103,7 +103,6 @@ class PriorFusedScorer : public PairScorer {
   PriorFusion fusion_;
   PriorFusionStats stats_;
   GateMask refine_mask_;   // cells the refiner is asked about
-  std::vector<std::uint8_t> rescue_cell_;  // of those, 1 = the prior rejected it (a rescue question)
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
   RefinedCellObserver observer_;

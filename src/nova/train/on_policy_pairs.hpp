@@ -18,8 +18,7 @@ struct OnPolicyStats {
 };
 
 // `sequences` must be tied to ground truth (Detection::gt_id, track/gt_matching.hpp). Tracks each
-// with `setup` (its scorer and tracker settings) and returns the pairs (with `gated`, every gated
-// cell the scorer evaluated, accepted or not); the tracker's decisions are
+// with `setup` (its scorer and tracker settings) and returns the pairs; the tracker's decisions are
 // its own, untouched by the recording.
 // `gated`: every cell inside the tracker's gate that the scorer evaluated, not only those it accepts.
 std::vector<PairSample> collect_on_policy_pairs(const std::vector<Sequence>& sequences, ScorerSetup& setup,

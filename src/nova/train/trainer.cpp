@@ -212,7 +212,7 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
     dp.barrier();
   };
 
-  bool exported_this_run = false;
+  const bool finished_before = state.position.epoch >= oc.epochs;  // a resume of a complete run
   for (int epoch = state.position.epoch; epoch < oc.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto order = miner.epoch_order(epoch, true);
@@ -297,12 +297,11 @@ TrainResult train_model(const TrainConfig& config, const ClassSplit& split, std:
     state.position.step_in_epoch = 0;
     state.epoch_sums = EpochSums{};
     save_all(true);
-    exported_this_run = true;
     result.epochs.push_back(rep);
   }
   // A finished checkpoint whose exported model is missing (deleted, or the run killed between the
   // checkpoint and the export) exports it now instead of resuming to "done" with nothing in OUT.
-  if (!exported_this_run && rank0 && options.export_model) export_now();
+  if (finished_before && rank0 && options.export_model) export_now();
   result.finished = true;
   return result;
 }
