@@ -81,6 +81,48 @@ TEST(LmScorer, GatedCellsGetTheReferencePYes) {
     }
 }
 
+// An ensemble asks each member the same questions and reports the mean p_yes (model_ensemble.hpp).
+TEST(LmScorer, AnEnsembleReportsTheMeanOfItsMembers) {
+  auto split = kitti_split();
+  auto tok = model::compact_prompt_tokenizer(split, 400);
+  auto cfg = model::arch_config("tiny");
+  cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;
+  cfg.num_hidden_layers = 2;
+  std::vector<std::shared_ptr<model::NovaLm>> members;
+  for (int seed : {3, 4}) {
+    model::InitOptions init;
+    init.seed = seed;
+    init.init_std = 0.1;
+    members.push_back(model::make_random_nova_lm(cfg, tok, init));
+  }
+  model::ScorerOptions opt;
+  opt.threads = 2;
+  LmScorer ensemble(members, split, opt), first(members[0], split, opt), second(members[1], split, opt);
+  EXPECT_EQ(ensemble.members(), 2);
+  Track a, b;
+  a.history = {kBox.frame(4).at(10, 2).yaw(1.0), kBox.frame(5).at(11, 2).yaw(1.1)};
+  b.history = {kBox.frame(5).label("pedestrian").at(3, -4).yaw(0.3)};
+  std::vector<const Track*> tracks = {&a, &b};
+  std::vector<Detection> dets = {kBox.frame(6).at(12, 2).yaw(1.2), kBox.frame(6).label("pedestrian").at(3.5, -4).yaw(0.35)};
+  ScoreRequest req;
+  req.frame = 6;
+  req.tracks = tracks;
+  req.detections = dets;
+  PairScores e, p1, p2;
+  for (PairScores* s : {&e, &p1, &p2}) s->reset(2, 2);
+  ensemble.score(req, e);
+  first.score(req, p1);
+  second.score(req, p2);
+  int differ = 0;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) {
+      ASSERT_TRUE(e.was_evaluated(r, c));
+      EXPECT_NEAR(e.at(r, c), 0.5f * (p1.at(r, c) + p2.at(r, c)), 1e-6) << r << "," << c;
+      differ += std::abs(p1.at(r, c) - p2.at(r, c)) > 1e-3;
+    }
+  EXPECT_GT(differ, 0);  // two different models, so the mean is not either one
+}
+
 TEST(LmConfig, ParsesOverridesAndRejectsUnknownKeys) {
   auto p = write_preset("lm:\n  model: models/x\n  geometry: text\n  bf16: true\n  threads: 3\n");
   DatasetPreset preset = load_preset(p.string());

@@ -86,3 +86,43 @@ TEST(LmScorerFactory, RefusesAModelOfAnotherSplitOrGeometryFrame) {
   const DatasetPreset rel = preset("", "train: {geometry_frame: track_relative}\n");
   EXPECT_NE(error_of([&] { make_lm_scorer(ScorerContext{rel, {}}); }).find("geometry frame"), std::string::npos);
 }
+
+// A model directory with ensemble.json loads every member (model_ensemble.hpp); a malformed list,
+// a name leaving the directory, a missing or nested member, or a member of another split is refused.
+TEST(LmScorerFactory, AnEnsembleDirectoryLoadsEveryMemberAndRefusesABadList) {
+  const fs::path ens = kRoot / "ensemble";
+  fs::remove_all(ens);
+  fs::create_directories(ens);
+  fs::copy(model_dir(), ens / "a");
+  fs::copy(model_dir(), ens / "b");
+  auto list = [&](const std::string& json) { std::ofstream(ens / "ensemble.json") << json; };
+  const DatasetPreset p = preset("");
+  const std::map<std::string, std::string> opt = {{"model", ens.string()}};
+  list(R"({"members": ["a", "b"]})");
+  ScorerSetup s = make_lm_scorer(ScorerContext{p, opt});
+  auto* lm = dynamic_cast<LmScorer*>(s.scorer.get());
+  ASSERT_NE(lm, nullptr);
+  EXPECT_EQ(lm->members(), 2);
+  EXPECT_NE(s.description.find("ensemble: 2 members"), std::string::npos) << s.description;
+  auto refused = [&](const std::string& json, const std::string& says) {
+    list(json);
+    const std::string e = error_of([&] { make_lm_scorer(ScorerContext{p, opt}); });
+    EXPECT_NE(e.find(says), std::string::npos) << json << " -> " << e;
+    EXPECT_NE(e.find("ensemble.json"), std::string::npos) << e;
+  };
+  refused(R"({"members": []})", "at least one member");
+  refused(R"({"members": "a"})", "at least one member");
+  refused(R"({"members": ["a"], "mean": "geometric"})", "only the key");
+  refused(R"({"members": ["a", 3]})", "members[1]: expected a directory name");
+  refused(R"({"members": ["../model"]})", "members[0] '../model'");
+  refused(R"({"members": ["a", "a"]})", "listed twice");
+  refused(R"({"members": ["c"]})", "no such model directory");
+  refused(R"({"members": ["a",)", "not valid JSON");
+  fs::create_directories(ens / "nested");
+  std::ofstream(ens / "nested" / "ensemble.json") << R"({"members": ["x"]})";
+  refused(R"({"members": ["a", "nested"]})", "is itself an ensemble");
+  // Every member is checked against the preset, as one model is.
+  std::ofstream(ens / "b" / "training.json") << R"({"class_split": {"base": ["car"], "novel": ["pedestrian", "cyclist"]}})";
+  list(R"({"members": ["a", "b"]})");
+  EXPECT_NE(error_of([&] { make_lm_scorer(ScorerContext{p, opt}); }).find("was trained with Base [car]"), std::string::npos);
+}

@@ -10,6 +10,7 @@
 
 #include "nova/assoc/lm/lm_config.hpp"
 #include "nova/assoc/lm/lm_scorer.hpp"
+#include "nova/assoc/lm/model_ensemble.hpp"
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
@@ -97,12 +98,20 @@ nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
     s.tracker = nova::tracker_config_from_preset(ctx.preset, "lm");
   }
   cfg.scorer.prompt.history_length = s.tracker.history_length;
-  check_model_class_split(cfg.model_dir, ctx.preset);
-  auto model = nova::model::NovaLm::load(cfg.model_dir, cfg.adapter_dir);
-  check_model_geometry_frame(*model, cfg.model_dir, ctx.preset);
+  // One model, or an ensemble's members (model_ensemble.hpp), each checked against the preset.
+  const std::vector<std::string> member_dirs = nova::model_member_dirs(cfg.model_dir);
+  if (member_dirs.size() > 1 && !cfg.adapter_dir.empty())
+    throw nova::Error("model " + cfg.model_dir + " is an ensemble; an adapter applies to one model, not to an ensemble");
+  std::vector<std::shared_ptr<nova::model::NovaLm>> members;
+  for (const std::string& dir : member_dirs) {
+    check_model_class_split(dir, ctx.preset);
+    members.push_back(nova::model::NovaLm::load(dir, cfg.adapter_dir));
+    check_model_geometry_frame(*members.back(), dir, ctx.preset);
+  }
   check_prompt_geometry(cfg.scorer.prompt.geometry, ctx.preset);
-  auto lm = std::make_unique<nova::LmScorer>(model, ctx.preset.split, cfg.scorer);
+  auto lm = std::make_unique<nova::LmScorer>(members, ctx.preset.split, cfg.scorer);
   s.description = nova::format_lm_config(cfg);
+  if (members.size() > 1) s.description += "  ensemble: " + std::to_string(members.size()) + " members, p_yes averaged\n";
   if (cfg.kinematic_prior) {
     s.scorer = std::make_unique<nova::PriorFusedScorer>(std::move(kinematic.scorer), std::move(lm),
                                                         *cfg.kinematic_prior);
