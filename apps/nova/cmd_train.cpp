@@ -29,6 +29,7 @@ int run_train(int argc, char** argv) {
       .option("init", "DIR", "start from this HF model folder (default: a new small model, train.scratch)")
       .option("method", "lora|full", "lora: base frozen (default with --init); full: every weight (default without)")
       .option("epochs", "N", "override the epochs of the preset")
+      .option("seed", "N", "override train.seed (the sample miner's and the model's seed)")
       .option("threads", "N", "torch intra-op threads", "2")
       .option("checkpoint-every", "N", "also checkpoint every N optimiser steps", "0")
       .option("max-steps", "N", "stop after N optimiser steps of the run (checkpointed; --resume continues)", "0")
@@ -71,6 +72,11 @@ int run_train(int argc, char** argv) {
     const int e = args.get_int("epochs");
     if (e < 1) throw nova::Error("--epochs: must be >= 1");
     config.lora_optim.epochs = config.scratch_optim.epochs = e;
+  }
+  if (args.has("seed")) {
+    const int seed = args.get_int("seed");
+    if (seed < 0) throw nova::Error("--seed: must be >= 0");
+    config.mining.seed = static_cast<uint64_t>(seed);
   }
   if (args.has("detector")) config.detector = args.get("detector");
   if (args.has("sequences")) config.train_sequences = nova::split_name_list(args.get("sequences"), "--sequences");
@@ -157,7 +163,7 @@ NOVA_COMMAND("train", "train the association model from labelled data", run_trai
 namespace {
 const bool train_reference_registered = [] {
   nova::config_reference_registry()["train"] = {
-      "`train:` — `nova train` (src/nova/train/train_config.cpp; `--epochs`, `--detector`, `--sequences` and "
+      "`train:` — `nova train` (src/nova/train/train_config.cpp; `--epochs`, `--seed`, `--detector`, `--sequences` and "
       "`--val-sequences` override)",
       nova::train::train_config_reference};
   return true;

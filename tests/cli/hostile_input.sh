@@ -43,6 +43,13 @@ if "$NOVA" model --help >/dev/null 2>&1; then
   # into OUT/init/ (it left 6 MB there).
   check resume_fresh "out_resume_fresh/checkpoint: no checkpoint to resume" \
     "$NOVA" train --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --out "$T/out_resume_fresh" --resume
+  check train_seed "--seed: must be >= 0" \
+    "$NOVA" train --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --out "$T/out_train_seed" --seed -1
+  # An ensemble directory whose list names a path outside it (model_ensemble.hpp).
+  mkdir -p "$T/bad_ensemble" && cp -r "$SRC/models/nova-tiny-kitti" "$T/bad_ensemble/a"
+  echo '{"members": ["a", "../wide_model"]}' > "$T/bad_ensemble/ensemble.json"
+  check ensemble_escape "bad_ensemble/ensemble.json: members[1] '../wide_model'" \
+    "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$T/bad_ensemble" --out "$T/out_ensemble_escape"
 fi
 
 # Finding 2: the report writers refuse to replace a symlink or a device, before evaluating.

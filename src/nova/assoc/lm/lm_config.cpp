@@ -19,8 +19,9 @@ using F = PriorFusion;
 const ConfigKeys<L>& lm_keys() {
   static const ConfigKeys<L> keys = {
       string_key<L>("model", [](L& c) -> std::string& { return c.model_dir; }, "directory", "none",
-                    "model directory (config.json, model.safetensors, tokenizer.json, geo_components.safetensors), "
-                    "relative to the preset's folder's parent; `nova track --model` overrides"),
+                    "model directory (config.json, model.safetensors, tokenizer.json, geo_components.safetensors) "
+                    "or an ensemble of them (ensemble.json), relative to the preset's folder's parent; "
+                    "`nova track --model` overrides"),
       string_key<L>("adapter", [](L& c) -> std::string& { return c.adapter_dir; }, "directory", "none",
                     "optional PEFT LoRA adapter; `--adapter` overrides"),
       bool_key<L>("hybrid", [](L& c) -> bool& { return c.scorer.prompt.hybrid; },

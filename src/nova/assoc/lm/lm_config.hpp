@@ -5,7 +5,8 @@
 //
 //   lm:
 //     model: DIR                   # model directory (config.json, model.safetensors, tokenizer.json,
-//                                  #   geo_components.safetensors); `nova track --model` overrides
+//                                  #   geo_components.safetensors), or an ensemble of them
+//                                  #   (ensemble.json, model_ensemble.hpp); `nova track --model` overrides
 //     adapter: DIR                 # optional PEFT LoRA adapter; `--adapter` overrides
 //     hybrid: true                 # hybrid prompting (Novel/unlisted labels shown as Unknown)
 //     geometry: box                # box: <box> embeddings (the method); text: numbers in the prompt
