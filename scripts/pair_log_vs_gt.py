@@ -12,7 +12,8 @@ approximation: a true detection localised worse than --det-radius counts as "fal
 
 Per class it prints the labelled pairs, the true / false split, the ROC-AUC of p_refiner (true
 pairs should score higher), and what the veto did: how many pairs it rejected, how many of those
-were false, and the share of false and of true pairs it rejected. Standard library only.
+were false, and the share of false and of true pairs it rejected. Rows of rescue questions
+(`question` = rescue: pairs the kinematic scorer rejected) are left out. Standard library only.
 """
 import argparse
 import csv
@@ -115,6 +116,8 @@ def main():
         if not need <= set(reader.fieldnames or []):
             sys.exit(f"{a.pair_log}:1: not a nova pair log (columns {sorted(need)})")
         for n, r in enumerate(reader, 2):
+            if r.get("question", "veto") == "rescue":
+                continue  # a pair the prior rejected: not one the veto could have refused
             try:
                 frame = int(r["frame"])
                 p, vetoed = float(r["p_refiner"]), r["vetoed"] == "1"

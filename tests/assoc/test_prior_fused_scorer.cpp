@@ -98,12 +98,13 @@ struct RowResult {
 // One car track (id 1, prediction at the origin) against one detection per prior p, at x = 0, 1,
 // 2, …; the refiner answers q(track id, x). Fills `s` and `asked` (the cells the refiner was asked).
 RowResult score_car_row(std::vector<float> prior_p, std::function<double(int, double)> q, PriorFusion f,
-                        std::vector<std::pair<int, int>>& asked, PairScores& s) {
+                        std::vector<std::pair<int, int>>& asked, PairScores& s, PairLog* log = nullptr) {
   const int n = static_cast<int>(prior_p.size());
   auto refiner = std::make_unique<TableRefiner>();
   refiner->p = std::move(q);
   refiner->asked = &asked;
   PriorFusedScorer fused(std::make_unique<FixedRowPrior>(std::move(prior_p)), std::move(refiner), f);
+  if (log) fused.set_observer(log->observer());
   Track t;
   t.id = 1;
   t.label = "car";
@@ -335,6 +336,16 @@ TEST(PriorFusedScorer, RescueAcceptsARejectedCellOnlyOnAClearYesAndBelowEveryAcc
   EXPECT_FLOAT_EQ(s.at(0, 2), 0.1f);
   EXPECT_FLOAT_EQ(s.confidence_at(0, 1), 0.95f);
   EXPECT_EQ(line, "table scored 1 pairs the kinematic scorer accepted and vetoed 0 (0.0 %), and rescued 1 of 2 it rejected");
+  // The pair log has a row per question, the rescue questions marked as such, with their outcome.
+  PairLog log;
+  log.begin_sequence("s");
+  asked.clear();
+  score_car_row({0.9f, 0.3f, 0.1f}, [](int, double x) { return x < 0.5 ? 1.0 : x < 1.5 ? 0.95 : 0.6; }, on, asked, s, &log);
+  EXPECT_EQ(log.rows(),
+            "s,0,1,0,car,0.900000,1.000000,0,0.000,0.000,0.000,0.000,veto,0\n"
+            "s,0,1,1,car,0.300000,0.950000,0,0.000,0.000,1.000,0.000,rescue,1\n"
+            "s,0,1,2,car,0.100000,0.600000,0,0.000,0.000,2.000,0.000,rescue,0\n");
+  EXPECT_NE(std::string(PairLog::header()).find(",det_y,question,rescued\n"), std::string::npos);
   // rescue_distance 1.5 m: the track's prediction is at the origin, so the cell 2 m away is not
   // even asked about; the one 1 m away still is.
   asked.clear();

@@ -8,9 +8,11 @@
 //   for (seq : sequences) { log.begin_sequence(seq.name); tracker.run(seq); }
 //   write_file_atomic(path, nova::PairLog::header() + log.rows());
 //
-// Columns: sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y
-// (detection = the column among the frame's scored detections; track_* = the prior's predicted
-// centre, det_* = the detection's centre [m]).
+// Columns: sequence,frame,track_id,detection,label,p_prior,p_refiner,vetoed,track_x,track_y,det_x,det_y,
+// question,rescued (detection = the column among the frame's scored detections; track_* = the
+// prior's predicted centre, det_* = the detection's centre [m]; question = veto for a pair the
+// prior accepted, rescue for one it rejected inside the gate; rescued = 1 when that rejection was
+// overturned).
 #include <string>
 
 #include "nova/assoc/prior_fused_scorer.hpp"

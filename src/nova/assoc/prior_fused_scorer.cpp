@@ -87,7 +87,14 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       // threshold, it was asked as a rescue question.
       if (!(scores.at(r, c) >= thr)) {
         ++stats_.rescue_asked;
-        if (!(q >= fusion_.rescue)) continue;  // the prior's rejection stands
+        const bool rescue = q >= fusion_.rescue;
+        if (observer_) {
+          RefinedCell cell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, false};
+          cell.rescue_question = true;
+          cell.rescued = rescue;
+          observer_(cell);
+        }
+        if (!rescue) continue;  // the prior's rejection stands
         ++stats_.rescued;
         scores.set_confidence(r, c, static_cast<float>(q));
         scores.set(r, c, at_least(thr, thr));  // accepted, at the lowest accepted score

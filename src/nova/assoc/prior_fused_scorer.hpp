@@ -64,6 +64,8 @@ struct RefinedCell {
   const Detection& detection;
   double p_prior = 0, p_refiner = 0;
   bool vetoed = false;
+  bool rescue_question = false;  // a cell the prior rejected (asked for a rescue), not one it accepted
+  bool rescued = false;          // that rejection overturned (p_refiner >= rescue)
 };
 using RefinedCellObserver = std::function<void(const RefinedCell&)>;
 
