@@ -84,5 +84,5 @@ train:
   geometry_frame: absolute
   val_samples: 2000
   scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
-            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 8,
-            max_samples_per_epoch: 7200}   # 8 epochs below: ~5 min on this 2-core machine
+            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 20,
+            max_samples_per_epoch: 7200}   # 20 epochs: ~6 min on this 2-core machine (one member of the bundled ensemble)

@@ -53,7 +53,7 @@ TEST(TrainConfigKeys, TheJsonRecordIsTheOneCheckpointsHold) {
       R"("match":{"distance":2.0,"iou":0.25,"metric":"centre_distance","same_class":false},"max_history_gap":4,)"
       R"("method":"full","on_policy_cells":"gated","ratios":{"hard":0.4,"local":0.0,"on_policy":1.0,"positive":0.5,"random":0.1},)"
       R"("scratch":{"accumulation":2,"arch":{"hidden_size":128,"intermediate_size":256,"num_heads":4,"num_kv_heads":2,)"
-      R"("num_layers":2,"vocab_size":1000},"batch":16,"clip":1.0,"epochs":8,"lr_head":0.001,"lr_lm":0.001,)"
+      R"("num_layers":2,"vocab_size":1000},"batch":16,"clip":1.0,"epochs":20,"lr_head":0.001,"lr_lm":0.001,)"
       R"("max_samples_per_epoch":7200,"quality_weight":1.0,"warmup":0.1,"weight_decay":0.0},"seed":0,)"
       R"("source":"detections","train_sequences":[],"val_samples":2000,"val_sequences":[]})");
   EXPECT_TRUE(train_config_json(TrainConfig{}, TrainMethod::Lora)["seed"].is_number_unsigned());
