@@ -50,6 +50,9 @@ if "$NOVA" model --help >/dev/null 2>&1; then
   echo '{"members": ["a", "../wide_model"]}' > "$T/bad_ensemble/ensemble.json"
   check ensemble_escape "bad_ensemble/ensemble.json: members[1] '../wide_model'" \
     "$NOVA" track --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$T/bad_ensemble" --out "$T/out_ensemble_escape"
+  # Commands that read one model (not the LM scorer) say what an ensemble directory is.
+  check ensemble_as_one_model "an ensemble of models (ensemble.json); here give one member's directory" \
+    "$NOVA" model info --model "$SRC/models/nova-tiny-nuscenes-sim"
 fi
 
 # Finding 2: the report writers refuse to replace a symlink or a device, before evaluating.

@@ -55,6 +55,9 @@ Qwen2ForCausalLM NovaLm::bf16_decoder() const {
 std::shared_ptr<NovaLm> NovaLm::load(const std::string& model_dir, const std::string& adapter_dir,
                                      bool allow_missing_geo) {
   if (!fs::is_directory(model_dir)) throw Error(model_dir + ": not a model directory");
+  // An ensemble (assoc/lm/model_ensemble.hpp) is read by the LM scorer only; elsewhere one member is meant.
+  if (fs::exists(fs::path(model_dir) / "ensemble.json") && !fs::exists(fs::path(model_dir) / "config.json"))
+    throw Error(model_dir + ": an ensemble of models (ensemble.json); here give one member's directory inside it");
   auto lm = load_qwen2(model_dir);
   if (!adapter_dir.empty()) {
     load_lora_adapter(lm, adapter_dir);

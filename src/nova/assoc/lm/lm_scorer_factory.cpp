@@ -100,7 +100,7 @@ nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
   cfg.scorer.prompt.history_length = s.tracker.history_length;
   // One model, or an ensemble's members (model_ensemble.hpp), each checked against the preset.
   const std::vector<std::string> member_dirs = nova::model_member_dirs(cfg.model_dir);
-  if (member_dirs.size() > 1 && !cfg.adapter_dir.empty())
+  if (member_dirs.front() != cfg.model_dir && !cfg.adapter_dir.empty())
     throw nova::Error("model " + cfg.model_dir + " is an ensemble; an adapter applies to one model, not to an ensemble");
   std::vector<std::shared_ptr<nova::model::NovaLm>> members;
   for (const std::string& dir : member_dirs) {
