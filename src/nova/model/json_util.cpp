@@ -26,8 +26,9 @@ Json parse_json_text(std::string_view text, const std::string& where) {
   try {
     return Json::parse(text.begin(), text.end());
   } catch (const Json::exception& e) {
-    // nlohmann's messages are single-line: "[json.exception.parse_error.101] parse error at line 1, ..."
-    throw Error(where + ": invalid JSON: " + e.what());
+    // nlohmann's messages are single-line: "[json.exception.parse_error.101] parse error at line 1, ...",
+    // but they quote the token last read, which a hostile file can make any length: cut to 120.
+    throw Error(where + ": invalid JSON: " + std::string(e.what()).substr(0, 120));
   }
 }
 

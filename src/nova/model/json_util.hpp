@@ -15,7 +15,8 @@ using Json = nlohmann::json;
 // "string", "integer", "number", "boolean", "object", "array", "null" — for error messages.
 std::string json_type_name(const Json& v);
 
-// Parses `text` as JSON; throws "where: invalid JSON: <parser message>" on malformed text.
+// Parses `text` as JSON; throws "where: invalid JSON: <parser message, at most 120 characters>"
+// on malformed text.
 Json parse_json_text(std::string_view text, const std::string& where);
 
 // Reads and parses a JSON file; throws when it cannot be read or is malformed.

@@ -34,18 +34,24 @@ fs::path write_preset(const std::string& body) {
   return p;
 }
 
-}  // namespace
-
-TEST(LmScorer, GatedCellsGetTheReferencePYes) {
-  auto split = kitti_split();
-  auto tok = model::compact_prompt_tokenizer(split, 400);
+// A random tiny 2-layer model on the KITTI split's compact prompt tokenizer (init std 0.1, so its
+// p_yes differs between seeds).
+std::shared_ptr<model::NovaLm> random_lm(int seed) {
+  auto tok = model::compact_prompt_tokenizer(kitti_split(), 400);
   auto cfg = model::arch_config("tiny");
   cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;
   cfg.num_hidden_layers = 2;
   model::InitOptions init;
-  init.seed = 3;
+  init.seed = seed;
   init.init_std = 0.1;
-  auto m = model::make_random_nova_lm(cfg, tok, init);
+  return model::make_random_nova_lm(cfg, tok, init);
+}
+
+}  // namespace
+
+TEST(LmScorer, GatedCellsGetTheReferencePYes) {
+  auto split = kitti_split();
+  auto m = random_lm(3);
   model::ScorerOptions opt;
   opt.threads = 2;
   LmScorer scorer(m, split, opt);
@@ -84,17 +90,7 @@ TEST(LmScorer, GatedCellsGetTheReferencePYes) {
 // An ensemble asks each member the same questions and reports the mean p_yes (model_ensemble.hpp).
 TEST(LmScorer, AnEnsembleReportsTheMeanOfItsMembers) {
   auto split = kitti_split();
-  auto tok = model::compact_prompt_tokenizer(split, 400);
-  auto cfg = model::arch_config("tiny");
-  cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;
-  cfg.num_hidden_layers = 2;
-  std::vector<std::shared_ptr<model::NovaLm>> members;
-  for (int seed : {3, 4}) {
-    model::InitOptions init;
-    init.seed = seed;
-    init.init_std = 0.1;
-    members.push_back(model::make_random_nova_lm(cfg, tok, init));
-  }
+  const std::vector<std::shared_ptr<model::NovaLm>> members = {random_lm(3), random_lm(4)};
   model::ScorerOptions opt;
   opt.threads = 2;
   LmScorer ensemble(members, split, opt), first(members[0], split, opt), second(members[1], split, opt);

@@ -117,7 +117,7 @@ TEST(LmScorerFactory, AnEnsembleDirectoryLoadsEveryMemberAndRefusesABadList) {
   refused(R"({"members": ["../model"]})", "members[0] '../model'");
   refused(R"({"members": ["a", "a"]})", "listed twice");
   refused(R"({"members": ["c"]})", "no such model directory");
-  refused(R"({"members": ["a",)", "not valid JSON");
+  refused(R"({"members": ["a",)", "ensemble.json: invalid JSON: ");
   fs::create_directories(ens / "nested");
   std::ofstream(ens / "nested" / "ensemble.json") << R"({"members": ["x"]})";
   refused(R"({"members": ["a", "nested"]})", "is itself an ensemble");

@@ -14,6 +14,7 @@
 #include "nova/assoc/prior_fused_scorer.hpp"
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/model/json_util.hpp"
 #include "nova/model/nova_lm.hpp"
 #include "nova/model/prompt.hpp"
 
@@ -32,12 +33,7 @@ std::string list(const std::vector<std::string>& v) {
 void check_model_class_split(const std::string& model_dir, const nova::DatasetPreset& preset) {
   const std::filesystem::path p = std::filesystem::path(model_dir) / "training.json";
   if (!std::filesystem::exists(p)) return;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(nova::read_text_file(p.string()));
-  } catch (const nlohmann::json::exception& e) {
-    throw nova::Error(p.string() + ": not valid JSON (" + std::string(e.what()).substr(0, 120) + ")");
-  }
+  const nlohmann::json j = nova::read_json_file(p.string());
   if (!j.is_object() || !j.contains("class_split")) return;
   std::vector<std::string> base, novel;
   try {

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include <nlohmann/json.hpp>
-
 #include "nova/core/error.hpp"
 #include "nova/core/parse.hpp"
+#include "nova/model/json_util.hpp"
 
 namespace nova {
 
@@ -15,12 +14,7 @@ std::vector<std::string> model_member_dirs(const std::string& model_dir) {
   const fs::path list = fs::path(model_dir) / "ensemble.json";
   if (!fs::exists(list)) return {model_dir};
   const std::string where = list.string();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(where));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(where + ": not valid JSON (" + std::string(e.what()).substr(0, 120) + ")");
-  }
+  const Json j = read_json_file(where);
   if (!j.is_object() || !j.contains("members") || !j["members"].is_array() || j["members"].empty())
     throw Error(where + ": expected {\"members\": [\"DIR\", ...]} with at least one member");
   if (j.size() != 1) throw Error(where + ": only the key \"members\" is known");
