@@ -88,12 +88,8 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       if (!(scores.at(r, c) >= thr)) {
         ++stats_.rescue_asked;
         const bool rescue = q >= fusion_.rescue;
-        if (observer_) {
-          RefinedCell cell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, false};
-          cell.rescue_question = true;
-          cell.rescued = rescue;
-          observer_(cell);
-        }
+        if (observer_)  // not vetoed; a rescue question; rescued or not
+          observer_(RefinedCell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, false, true, rescue});
         if (!rescue) continue;  // the prior's rejection stands
         ++stats_.rescued;
         scores.set_confidence(r, c, static_cast<float>(q));
