@@ -12,7 +12,9 @@ approximation: a true detection localised worse than --det-radius counts as "fal
 
 Per class it prints the labelled pairs, the true / false split, the ROC-AUC of p_refiner (true
 pairs should score higher), and what the veto did: how many pairs it rejected, how many of those
-were false, and the share of false and of true pairs it rejected. Rows of rescue questions
+were false, and the share of false and of true pairs it rejected. Then the same ROC-AUC for the
+prior's own p_prior on the same pairs (does the LM know something the geometry does not?), and the
+false pairs split into clutter (the candidate is near no ground truth) and other objects. Rows of rescue questions
 (`question` = rescue: pairs the kinematic scorer rejected) are left out. Standard library only.
 """
 import argparse
@@ -112,7 +114,7 @@ def main():
     centres, rows, unlabelled = {}, [], 0
     with open(a.pair_log) as f:
         reader = csv.DictReader(f)
-        need = {"sequence", "frame", "label", "p_refiner", "vetoed", "track_x", "track_y", "det_x", "det_y"}
+        need = {"sequence", "frame", "label", "p_prior", "p_refiner", "vetoed", "track_x", "track_y", "det_x", "det_y"}
         if not need <= set(reader.fieldnames or []):
             sys.exit(f"{a.pair_log}:1: not a nova pair log (columns {sorted(need)})")
         for n, r in enumerate(reader, 2):
@@ -132,7 +134,12 @@ def main():
             if track_id is None:
                 unlabelled += 1
                 continue
-            rows.append((r["label"], track_id == nearest_id(here, dx, dy, a.det_radius), p, vetoed))
+            det_id = nearest_id(here, dx, dy, a.det_radius)
+            try:
+                p_prior = float(r["p_prior"])
+            except (KeyError, TypeError, ValueError):
+                sys.exit(f"{a.pair_log}:{n}: malformed row")
+            rows.append((r["label"], track_id == det_id, p, vetoed, p_prior, det_id is None))
     print(f"{len(rows)} labelled pairs, {unlabelled} on tracks near no ground truth")
     for cls in sorted({x[0] for x in rows}) + ["all"]:
         sub = [x for x in rows if cls == "all" or x[0] == cls]
@@ -141,10 +148,15 @@ def main():
         vetoed = [x for x in sub if x[3]]
         false_vetoed = sum(1 for x in vetoed if not x[1])
         auc = f"{roc_auc(pos, neg):.3f}" if pos and neg else "n/a"
+        prior_pos = [x[4] for x in sub if x[1]]
+        prior_neg = [x[4] for x in sub if not x[1]]
+        prior_auc = f"{roc_auc(prior_pos, prior_neg):.3f}" if pos and neg else "n/a"
+        clutter = sum(1 for x in sub if not x[1] and x[5])
         print(f"{cls:10s} pairs {len(sub):6d}  true {len(pos):6d}  false {len(neg):5d}  AUC {auc}  "
               f"vetoed {len(vetoed):4d} (false {false_vetoed:4d})  "
               f"share of false vetoed {false_vetoed / max(1, len(neg)):.3f}  "
-              f"share of true vetoed {(len(vetoed) - false_vetoed) / max(1, len(pos)):.4f}")
+              f"share of true vetoed {(len(vetoed) - false_vetoed) / max(1, len(pos)):.4f}  "
+              f"prior-AUC {prior_auc}  false: clutter {clutter} other {len(neg) - clutter}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/pair_log_vs_gt.py on a real pair log: `nova track --pair-log` on the first 100 frames
-# of 0011 (cars), labelled with its ground truth; the car ROC-AUC must be a number above chance
-# (the bundled model's was 0.747 on the train sequences), the counts must add up, and a file that
+# of 0011 (cars), labelled with its ground truth; the car ROC-AUCs of the LM and of the prior must
+# be numbers above chance (the bundled model's was 0.747 on the train sequences), the counts must add up, and a file that
 # is not a pair log is a one-line error. Skipped without libtorch, python3 or the shared KITTI data.
 # usage: pair_log_vs_gt.sh <nova-binary> <source-dir> <shared-data-dir>
 set -u
@@ -26,6 +26,13 @@ auc=$(echo "$car" | awk '{ for (i = 1; i < NF; ++i) if ($i == "AUC") print $(i +
 awk -v a="$auc" 'BEGIN { exit !(a > 0.5 && a <= 1) }' || fail "car AUC '$auc': $car"
 true_n=$(echo "$car" | awk '{ print $5 }'); false_n=$(echo "$car" | awk '{ print $7 }'); pairs=$(echo "$car" | awk '{ print $3 }')
 [ $((true_n + false_n)) -eq "$pairs" ] || fail "car true + false != pairs: $car"
+# The kinematic prior's own p on the pairs it accepted ranks them too (its AUC is ~0.95 on cars),
+# and the false pairs are clutter or other objects, nothing else.
+prior_auc=$(echo "$car" | awk '{ for (i = 1; i < NF; ++i) if ($i == "prior-AUC") print $(i + 1) }')
+awk -v a="$prior_auc" 'BEGIN { exit !(a > 0.5 && a <= 1) }' || fail "car prior-AUC '$prior_auc': $car"
+clutter=$(echo "$car" | awk '{ for (i = 1; i < NF; ++i) if ($i == "clutter") print $(i + 1) }')
+other=$(echo "$car" | awk '{ for (i = 1; i < NF; ++i) if ($i == "other") print $(i + 1) }')
+[ $((clutter + other)) -eq "$false_n" ] || fail "car clutter + other != false: $car"
 printf "a,b\n1,2\n" > "$tmp/not_a_log.csv"
 python3 scripts/pair_log_vs_gt.py "$kitti" "$tmp/not_a_log.csv" 2> "$tmp/err.txt" > /dev/null && fail "accepted a file that is not a pair log"
 [ $(wc -l < "$tmp/err.txt") -eq 1 ] && grep -q "not_a_log.csv:1: not a nova pair log" "$tmp/err.txt" || fail "error: $(cat "$tmp/err.txt")"
