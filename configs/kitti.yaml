@@ -66,7 +66,8 @@ kinematic:
 # Language-model scorer (docs/design.md §1.2, §2.1). Keys: src/nova/assoc/lm/lm_config.hpp. The model
 # directory comes from `nova track --model DIR` (or a `model:` key here).
 lm:
-  model: models/nova-tiny-kitti  # bundled small model (scripts/train_bundled_model.sh); --model overrides
+  model: models/nova-tiny-kitti-extrapolated  # bundled small model, the train: section below
+                             # (scripts/train_bundled_model.sh); --model overrides
   hybrid: true               # Novel / unlisted labels shown as Unknown in the prompt
   geometry: box              # <box> embeddings from the Geometry Encoder (text: numbers in the prompt)
   bf16: true                 # score on the decoder's bf16 copy (weights cast once, oneDNN); false = fp32
@@ -96,14 +97,16 @@ train:
   hard_k: 3
   jitter: {centre: 0.2, size: 0.02, yaw: 0.02}   # [m, m, rad]
   hybrid_prompting: true     # pedestrian (Novel) trained as Unknown
-  geometry_frame: absolute   # the release; track_relative (ours): boxes relative to the track's last one
+  geometry_frame: track_extrapolated  # ours: the candidate relative to the track's constant-velocity
+                             # extrapolation, history relative to its newest box (absolute = the release;
+                             # docs/experiments/crossval.md, "The candidate where the track is going")
   train_sequences: ["0000", "0002", "0003", "0004", "0005", "0007", "0009"]
   val_sequences: ["0011", "0017", "0020"]
   val_samples: 2000
   lora: {r: 16, alpha: 32, dropout: 0, lr_lm: 5.0e-5, lr_head: 2.0e-4, batch: 4, accumulation: 8, epochs: 8}
   scratch: {hidden_size: 128, num_layers: 2, num_heads: 4, num_kv_heads: 2, intermediate_size: 256,
-            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 1,
-            max_samples_per_epoch: 7200}
+            vocab_size: 1000, lr_lm: 1.0e-3, lr_head: 1.0e-3, batch: 16, accumulation: 2, epochs: 4,
+            max_samples_per_epoch: 7200}   # 4 epochs: ~1.5 min on this 2-core machine
 
 # Evaluation, AB3DMOT's KITTI protocol (docs/design.md §1.6). Keys: apps/nova/eval_kitti.cpp;
 # `nova eval --iou` overrides iou_threshold.

@@ -6,6 +6,7 @@
 extends: kitti.yaml
 
 lm:
+  model: models/nova-tiny-kitti  # the release's features (see train: below)
   bf16: false                # fp32, the reference precision
   kinematic_prior: ~         # no kinematic prior: the LM alone decides (`~` removes the key)
   tracker:                   # on top of the `tracker:` section of configs/kitti.yaml
@@ -24,3 +25,9 @@ lm:
       pedestrian: {gate: 2, min_hits: 1, max_age: 2, assignment: greedy, score: detection, hit_bonus: 0.5,
                    hit_cap: 6}
       cyclist: {gate: 3, min_hits: 3, max_age: 3, emit_lost: false, score: mean, hit_bonus: 1.0, hit_cap: 10}
+
+# The bundled model of the release's features (absolute geometry frame, 1 epoch; models/nova-tiny-kitti),
+# not configs/kitti.yaml's track-extrapolated one: the faithful run keeps the release's input definition.
+train:
+  geometry_frame: absolute
+  scratch: {epochs: 1}

@@ -8,5 +8,12 @@ tracker:
   output_score: frame        # each row keeps the score reported at its frame (the release)
 
 lm:
+  model: models/nova-tiny-kitti  # the release's features (see train: below)
   bf16: false                # fp32, the reference precision
   kinematic_prior: ~         # no kinematic prior: the LM alone decides (`~` removes the key)
+
+# The bundled model of the release's features (absolute geometry frame, 1 epoch; models/nova-tiny-kitti),
+# not configs/kitti.yaml's track-extrapolated one: the faithful run keeps the release's input definition.
+train:
+  geometry_frame: absolute
+  scratch: {epochs: 1}

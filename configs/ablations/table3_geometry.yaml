@@ -3,7 +3,7 @@
 # nova ablate --grid configs/ablations/table3_geometry.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t3
 table: III
 title: Geometry Encoder against text coordinates
-preset: ../kitti.yaml
+preset: kitti_release_features.yaml
 scorer: lm
 expect: "the Geometry Encoder beats text coordinates"
 variants:

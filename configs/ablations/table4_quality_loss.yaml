@@ -2,7 +2,7 @@
 # nova ablate --grid configs/ablations/table4_quality_loss.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t4
 table: IV
 title: IoU-quality auxiliary loss
-preset: ../kitti.yaml
+preset: kitti_release_features.yaml
 scorer: lm
 expect: "the auxiliary loss (w = 1) helps association over CE alone"
 variants:

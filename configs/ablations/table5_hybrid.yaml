@@ -3,7 +3,7 @@
 # nova ablate --grid configs/ablations/table5_hybrid.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t5
 table: V
 title: Hybrid prompting
-preset: ../kitti.yaml
+preset: kitti_release_features.yaml
 scorer: lm
 expect: "hybrid prompting helps the Novel classes"
 variants:

@@ -4,7 +4,7 @@
 # nova ablate --grid configs/ablations/table6_sampling.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t6
 table: VI
 title: Sampling strategy
-preset: ../kitti.yaml
+preset: kitti_release_features.yaml
 scorer: lm
 expect: "hard negatives and jitter give the best association; random negatives the worst"
 variants:

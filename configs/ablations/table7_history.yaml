@@ -3,7 +3,7 @@
 # nova ablate --grid configs/ablations/table7_history.yaml --data ../shared/data/kitti-tracking-train --out out/ablate/t7
 table: VII
 title: History length L
-preset: ../kitti.yaml
+preset: kitti_release_features.yaml
 scorer: lm
 expect: "a longer history helps up to L = 3"
 variants:

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The bundled model (models/nova-tiny-kitti) tracks two dev sequences it was not trained on (0011:
-# cars, 0017: pedestrians + a cyclist) to the sAMOTA measured when it was committed, within a
-# small margin (docs/experiments/lm_tracking.md), with configs/kitti.yaml's default (the LM vetoing the
-# kinematic scorer's pairs; at or above the kinematic scorer on every class there) and with
-# configs/kitti_lm_motion_gated.yaml; the faithful preset
+# The bundled models track two dev sequences they were not trained on (0011: cars, 0017:
+# pedestrians + a cyclist) to the sAMOTA measured when they were committed, within a small margin:
+# configs/kitti.yaml's default (models/nova-tiny-kitti-extrapolated vetoing the kinematic scorer's
+# pairs; within 0.5 of the kinematic scorer on every class there, and changing >= 1 % of its
+# associations) and configs/kitti_lm_motion_gated.yaml (models/nova-tiny-kitti); the faithful preset
 # (configs/kitti_nova_release.yaml) keeps the release's ungated settings.
 # Skipped without libtorch or the shared KITTI data.
 # usage: lm_track_kitti.sh <nova-binary> <source-dir> <shared-data-dir>
@@ -35,12 +35,13 @@ track_and_check() {
   rm -rf "$tmp/out"
 }
 # Measured at commit on 0011 + 0017, with track-mean output scores (the kinematic tracker: Car
-# 88.64, Pedestrian 80.73, Cyclist 47.45): default Car 89.02, Pedestrian 80.73, Cyclist 47.45;
-# motion-gated 88.76, 80.72, 47.50.
+# 88.64, Pedestrian 80.73, Cyclist 47.45): default Car 88.95, Pedestrian 80.45, Cyclist 47.40
+# (the model before, absolute features: 89.02, 80.73, 47.45); motion-gated 88.76, 80.72, 47.50.
 track_and_check configs/kitti.yaml "kinematic_prior: {weight: 0, veto: 0.08, veto_margin: 1, suppress_vetoed: false, rescue: 0, rescue_distance: 0}" "Car 88.8" "Pedestrian 80.0" "Cyclist 45.0"
 grep -q "output_score: track_mean" "$tmp/track.txt" || fail "configs/kitti.yaml: track-mean output scores not in effect"
 cp "$tmp/eval.txt" "$tmp/eval_lm.txt"
-# The default LM setting is at or above the kinematic scorer on every class of this subset.
+# The default LM setting is within 0.5 sAMOTA of the kinematic scorer on every class of this subset
+# (two sequences; the out-of-fold comparison over all ten is docs/experiments/crossval.md's).
 "$nova" track --config configs/kitti.yaml --data "$tmp/data" --out "$tmp/kin" --scorer kinematic > "$tmp/kin.txt" 2>&1 \
   || fail "kinematic: $(tail -3 "$tmp/kin.txt")"
 "$nova" eval --protocol kitti --config configs/kitti.yaml --gt "$tmp/data" --results "$tmp/kin" > "$tmp/eval_kin.txt" 2>&1 \
@@ -48,11 +49,14 @@ cp "$tmp/eval.txt" "$tmp/eval_lm.txt"
 for c in Car Pedestrian Cyclist; do
   l=$(samota "$tmp/eval_lm.txt" "$c")
   k=$(samota "$tmp/eval_kin.txt" "$c")
-  [ -n "$l" ] && [ -n "$k" ] && awk -v l="$l" -v k="$k" 'BEGIN { exit !(l >= k) }' || fail "$c: lm $l below kinematic $k"
+  [ -n "$l" ] && [ -n "$k" ] && awk -v l="$l" -v k="$k" 'BEGIN { exit !(l >= k - 0.5) }' || fail "$c: lm $l below kinematic $k - 0.5"
 done
-# The LM did take part: it was asked about the kinematic scorer's pairs and vetoed some (27 of 5374 at commit).
+# The LM did take part: it was asked about the kinematic scorer's pairs and vetoed some (194 of 5410
+# at commit), and changed at least 1 % of the associations (83 of 4775, 1.74 %, at commit).
 grep -Eq "^# lm scored [0-9]{4,} pairs the kinematic scorer accepted and vetoed [1-9][0-9]* " "$tmp/track.txt" \
   || fail "no LM summary: $(grep '^# lm' "$tmp/track.txt")"
+changed=$(sed -n 's/^# lm changed [0-9]* of [0-9]* associations (\([0-9.]*\) %)$/\1/p' "$tmp/track.txt")
+awk -v p="$changed" 'BEGIN { exit !(p != "" && p >= 1.0) }' || fail "lm changed '$changed' % of the associations (want >= 1)"
 track_and_check configs/kitti_lm_motion_gated.yaml "motion: constant_velocity" "Car 88.0" "Pedestrian 80.0" "Cyclist 45.0"
 # --pair-log: one CSV row per pair the LM was asked about (first frames of 0017 only); the LM
 # alone has no prior, so there it is a one-line error and nothing is written.

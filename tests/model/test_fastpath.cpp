@@ -251,6 +251,14 @@ TEST(FastPath, TrackRelativeGeometryEqualsPerPairAndChangesTheScores) {
   double diff = 0;
   for (size_t i = 0; i < absolute.size(); ++i) diff = std::max(diff, double(std::abs(absolute[i] - relative[i])));
   EXPECT_GT(diff, 1e-3) << "the geometry frame did not reach the encoder input";
+  // The extrapolated frame: the fast path's candidate features are the per-pair prompt's too.
+  m->geo->geometry_frame = GeometryFrame::TrackExtrapolated;
+  LmPairEngine e(m, kitti_split(), opt);
+  std::vector<float> extrapolated;
+  EXPECT_LE(compare(e, f, &extrapolated), 1e-4);
+  diff = 0;
+  for (size_t i = 0; i < relative.size(); ++i) diff = std::max(diff, double(std::abs(relative[i] - extrapolated[i])));
+  EXPECT_GT(diff, 1e-3) << "the extrapolated frame scored like the relative one";
 }
 
 // Issue 14 finding 7: all-NaN weights gave NaN p(Yes), which compares false against every veto

@@ -102,6 +102,36 @@ TEST(Prompt, TrackRelativeFeaturesAreOffsetsFromTheNewestShownBox) {
   EXPECT_THROW(parse_geometry_frame("relative", "x"), Error);
 }
 
+TEST(Prompt, TrackExtrapolatedPutsTheCandidateRelativeToTheConstantVelocityGuess) {
+  PromptOptions opt;
+  opt.frame = GeometryFrame::TrackExtrapolated;
+  // Shown: x 7 (frame 2), 9 (frame 3), then a miss, 13 (frame 5): 2 m per frame between the two newest.
+  std::vector<Detection> hist = {kBox.frame(1).at(5.0, -2), kBox.frame(2).at(7.0, -2), kBox.frame(3).at(9.0, -2),
+                                 kBox.frame(5).at(13.0, -2)};
+  Detection on_track = kBox.frame(7).at(17.0, -2);  // two frames on at 2 m/frame: where the track goes
+  const auto f = prompt_box_features(hist, on_track, opt);
+  ASSERT_EQ(f.size(), 4u);
+  EXPECT_FLOAT_EQ(f[0][0], -6.0f);  // history boxes as track_relative: offsets from the newest (x 13)
+  EXPECT_FLOAT_EQ(f[2][0], 0.0f);
+  for (int i : {0, 1, 2}) EXPECT_NEAR(f[3][i], 0.0f, 1e-6) << i;  // on the guess: no offset
+  // A candidate 1.5 m ahead of the guess and 1 m aside.
+  Detection off = kBox.frame(7).at(18.5, -2);
+  off.box.y = -1.0;
+  const auto g = candidate_box_features(hist, off, opt);
+  EXPECT_NEAR(g[0], 1.5f, 1e-5);
+  EXPECT_NEAR(g[1], 1.0f, 1e-5);
+  EXPECT_FLOAT_EQ(g[3], 4.0f);  // sizes stay absolute, as in track_relative
+  // One shown box: no velocity, the same as track_relative.
+  PromptOptions rel = opt;
+  rel.frame = GeometryFrame::TrackRelative;
+  const std::vector<Detection> one = {hist[3]};
+  const auto a = candidate_box_features(one, off, opt);
+  const auto b = candidate_box_features(one, off, rel);
+  for (int i = 0; i < kBoxFeatures; ++i) EXPECT_FLOAT_EQ(a[i], b[i]) << i;
+  EXPECT_EQ(parse_geometry_frame("track_extrapolated", "x"), GeometryFrame::TrackExtrapolated);
+  EXPECT_STREQ(to_string(GeometryFrame::TrackExtrapolated), "track_extrapolated");
+}
+
 TEST(Prompt, TextGeometryWritesNumbersInsteadOfBoxTokens) {
   PromptOptions opt;
   opt.geometry = GeometryMode::Text;

@@ -38,7 +38,7 @@ TrainConfig from_preset(const std::string& name) {
 TEST(TrainConfigKeys, TheJsonRecordIsTheOneCheckpointsHold) {
   EXPECT_EQ(
       train_config_json(from_preset("kitti.yaml"), TrainMethod::Lora).dump(),
-      R"({"detector":"pointrcnn","geometry_frame":"absolute","gt_score":1.0,"hard_k":3,"history_length":3,)"
+      R"({"detector":"pointrcnn","geometry_frame":"track_extrapolated","gt_score":1.0,"hard_k":3,"history_length":3,)"
       R"("hybrid_prompting":true,"jitter":{"centre":0.2,"size":0.02,"yaw":0.02},"local_radius":4.0,)"
       R"("lora":{"accumulation":8,"alpha":32.0,"batch":4,"clip":1.0,"dropout":0.0,"epochs":8,"lr_head":0.0002,)"
       R"("lr_lm":5e-05,"max_samples_per_epoch":0,"quality_weight":1.0,"r":16,"warmup":0.1,"weight_decay":0.0},)"
@@ -108,7 +108,7 @@ TEST(TrainConfigKeys, BadValuesAreOneLineNamingFileAndKey) {
   EXPECT_EQ(error_of("train: {ratios: {on_policy: 1001}}\n"), "t.yaml: train.ratios.on_policy: must be in [0, 1000]");
   EXPECT_EQ(error_of("train: {jitter: {yaw: .nan}}\n"), "t.yaml: train.jitter.yaw: must be finite");
   EXPECT_EQ(error_of("train: {geometry_frame: relative}\n"),
-            "t.yaml: train.geometry_frame: expected absolute or track_relative, got 'relative'");
+            "t.yaml: train.geometry_frame: expected absolute, track_relative or track_extrapolated, got 'relative'");
   EXPECT_EQ(error_of("train: {train_sequences: 3}\n"), "t.yaml: train.train_sequences: expected a list of strings");
   EXPECT_EQ(error_of("train: {val_samples: 5000000000}\n"), "t.yaml: train.val_samples: must be <= 2147483647");
   EXPECT_EQ(error_of("train: {lora: {r: 0}}\n"), "t.yaml: train.lora.r: must be >= 1");

@@ -174,8 +174,8 @@ void PairScoringSession::fill_forward(const PlannedForward& f, std::span<const s
         allow(ctx_bias_, q0 + j, N, j < cl ? nh + hl : nh);  // header + the track's history
       }
       if (box_mode) {
-        const auto feat = box_features(candidates[pairs[pair].candidate], opt_.prompt.frame,
-                                       geometry_anchor(histories[pairs[pair].history], opt_.prompt));
+        const auto feat = candidate_box_features(histories[pairs[pair].history], candidates[pairs[pair].candidate],
+                                                 opt_.prompt);
         size_t u = 0;
         add_slots(cid, slot, &feat, 1, u);
         if (u != 1) throw Error("candidate prompt must hold exactly one <box> token");

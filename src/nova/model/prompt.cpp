@@ -25,12 +25,20 @@ std::string shown_label(const Detection& d, const ClassSplit& split, const Promp
 
 }  // namespace
 
-const char* to_string(GeometryFrame f) { return f == GeometryFrame::Absolute ? "absolute" : "track_relative"; }
+const char* to_string(GeometryFrame f) {
+  switch (f) {
+    case GeometryFrame::Absolute: return "absolute";
+    case GeometryFrame::TrackRelative: return "track_relative";
+    case GeometryFrame::TrackExtrapolated: return "track_extrapolated";
+  }
+  return "?";
+}
 
 GeometryFrame parse_geometry_frame(const std::string& text, const std::string& where) {
   if (text == "absolute") return GeometryFrame::Absolute;
   if (text == "track_relative") return GeometryFrame::TrackRelative;
-  throw Error(where + ": unknown geometry frame '" + text + "' (absolute, track_relative)");
+  if (text == "track_extrapolated") return GeometryFrame::TrackExtrapolated;
+  throw Error(where + ": unknown geometry frame '" + text + "' (absolute, track_relative, track_extrapolated)");
 }
 
 std::array<float, kBoxFeatures> box_features(const Detection& d) {
@@ -51,6 +59,25 @@ const Detection* geometry_anchor(std::span<const Detection> history, const Promp
   if (opt.frame == GeometryFrame::Absolute) return nullptr;
   auto shown = shown_history(history, opt);
   return shown.empty() ? nullptr : &shown.back();
+}
+
+std::array<float, kBoxFeatures> candidate_box_features(std::span<const Detection> history, const Detection& candidate,
+                                                       const PromptOptions& opt) {
+  const Detection* anchor = geometry_anchor(history, opt);
+  if (opt.frame != GeometryFrame::TrackExtrapolated || anchor == nullptr) return box_features(candidate, opt.frame, anchor);
+  auto shown = shown_history(history, opt);
+  Detection expected = *anchor;
+  if (shown.size() >= 2) {
+    const Detection& before = shown[shown.size() - 2];
+    const int gap = anchor->frame - before.frame;  // [frames] between the two newest shown boxes
+    if (gap > 0) {
+      const double ahead = static_cast<double>(candidate.frame - anchor->frame) / gap;
+      expected.box.x += (anchor->box.x - before.box.x) * ahead;
+      expected.box.y += (anchor->box.y - before.box.y) * ahead;
+      expected.box.z += (anchor->box.z - before.box.z) * ahead;
+    }
+  }
+  return box_features(candidate, GeometryFrame::TrackRelative, &expected);
 }
 
 const std::string& prompt_header() {
@@ -94,7 +121,7 @@ std::vector<std::array<float, kBoxFeatures>> prompt_box_features(std::span<const
   if (opt.geometry != GeometryMode::BoxToken) return out;
   const Detection* anchor = geometry_anchor(history, opt);
   for (const auto& d : shown_history(history, opt)) out.push_back(box_features(d, opt.frame, anchor));
-  out.push_back(box_features(candidate, opt.frame, anchor));
+  out.push_back(candidate_box_features(history, candidate, opt));
   return out;
 }
 

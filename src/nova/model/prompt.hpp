@@ -44,9 +44,13 @@ enum class GeometryFrame {
   TrackRelative,  // ours: relative to the track's newest shown history box (the anchor), in metres,
                   // yaw relative to the anchor's; the network compares offsets instead of having to
                   // subtract two absolute embeddings, which a small model trained briefly does badly
+  TrackExtrapolated,  // ours: history as TrackRelative; the candidate relative to where the track's
+                      // two newest shown boxes put it at the candidate's frame (constant velocity), so
+                      // its offset is the miss distance the kinematic prior measures, not one the
+                      // network has to work out from the history
 };
 const char* to_string(GeometryFrame f);
-// "absolute" / "track_relative"; throws nova::Error "<where>: unknown geometry frame ..." otherwise.
+// "absolute" / "track_relative" / "track_extrapolated"; throws nova::Error "<where>: unknown geometry frame ..." otherwise.
 GeometryFrame parse_geometry_frame(const std::string& text, const std::string& where);
 
 struct PromptOptions {
@@ -65,6 +69,11 @@ std::array<float, kBoxFeatures> box_features(const Detection& d);
 std::array<float, kBoxFeatures> box_features(const Detection& d, GeometryFrame frame, const Detection* anchor);
 // The anchor of a history for `opt.frame`: its newest shown box, or null (Absolute, or empty).
 const Detection* geometry_anchor(std::span<const Detection> history, const PromptOptions& opt);
+// The candidate's features in `opt.frame`. TrackExtrapolated: relative to the newest shown box
+// moved by the velocity of the two newest shown boxes [m/frame] times the frames from it to the
+// candidate (one shown box: not moved); the other frames: box_features(candidate, frame, anchor).
+std::array<float, kBoxFeatures> candidate_box_features(std::span<const Detection> history, const Detection& candidate,
+                                                       const PromptOptions& opt);
 
 // "Task: 3D Association.\nHistory:\n"
 const std::string& prompt_header();

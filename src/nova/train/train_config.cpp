@@ -88,8 +88,10 @@ const ConfigKeys<T>& train_keys() {
                                        "boxes as <box> embeddings (the method) or numbers in the text; lm.geometry must match"),
       enum_key<T, model::GeometryFrame>(
           "geometry_frame", [](T& c) -> model::GeometryFrame& { return c.mining.geometry_frame; },
-          enum_words({model::GeometryFrame::Absolute, model::GeometryFrame::TrackRelative}),
-          "frame of the Geometry Encoder's features: absolute (the release) or relative to the track's last box (ours)"),
+          enum_words({model::GeometryFrame::Absolute, model::GeometryFrame::TrackRelative,
+                      model::GeometryFrame::TrackExtrapolated}),
+          "frame of the Geometry Encoder's features: absolute (the release), relative to the track's last box, or "
+          "the candidate relative to the track's constant-velocity extrapolation (both ours)"),
       number_key<T>("gt_score", [](T& c) -> double& { return c.mining.gt_score; }, -kNoMax, kNoMax,
                     "detector score given to ground-truth boxes (source: gt)"),
       string_list_key<T>("train_sequences", [](T& c) -> std::vector<std::string>& { return c.train_sequences; },

@@ -14,7 +14,7 @@
 //     local_radius: 4.0
 //     jitter: {centre: 0.2, size: 0.02, yaw: 0.02}
 //     hybrid_prompting: true
-//     geometry_frame: absolute      # absolute (release) | track_relative (ours)
+//     geometry_frame: absolute      # absolute (release) | track_relative | track_extrapolated (ours)
 //     train_sequences: [...]        # empty: every sequence not in val_sequences
 //     val_sequences: [...]
 //     val_samples: 2000
