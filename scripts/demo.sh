@@ -16,7 +16,7 @@ NOVA="$BUILD/apps/nova/nova"
 echo "[demo] simulating a KITTI-format scene set (configs/sim/kitti_demo.yaml, seed 7)"
 rm -rf "$OUT"
 "$NOVA" simulate --preset configs/sim/kitti_demo.yaml --format kitti --out "$OUT/data" --quiet
-# The language model (bundled models/nova-tiny-kitti) on configs/kitti.yaml's kinematic prior;
+# The language model (bundled models/nova-tiny-kitti-extrapolated) on configs/kitti.yaml's kinematic prior;
 # SCORER=kinematic runs the baseline alone.
 SCORER=${SCORER:-lm}
 echo "[demo] tracking with the $SCORER scorer"
