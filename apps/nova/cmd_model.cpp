@@ -4,14 +4,18 @@
 // `nova model info DIR`: loads a model directory and prints its shape and special-token ids.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "cli.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_lm.hpp"
+#include "nova/model/prompt.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/tokenizer.hpp"
 
@@ -51,7 +55,8 @@ int run_init(int argc, char** argv) {
       .option("dtype", "T", "stored weight dtype: f32 or bf16 (default f32 for the tiny shapes, bf16 for the real ones)")
       .option("tokenizer", "FILE", "tokenizer.json to use (default: the real Qwen2.5 one under third_party/npm for "
                                    "qwen2.5-0.5b when present, else a compact BPE trained on NOVA prompts)")
-      .option("config", "YAML", "preset whose classes the compact tokenizer is trained on", "configs/kitti.yaml")
+      .option("config", "YAML", "preset whose classes the compact tokenizer is trained on, and whose "
+                                "train.geometry_frame the model gets (so the preset scores it)", "configs/kitti.yaml")
       .option("init-std", "S", "std of the normal weight init", "0.02");
   if (!args.parse(argc, argv)) return 0;
   const std::string arch = args.get("arch"), out = args.get("out");
@@ -80,12 +85,22 @@ int run_init(int argc, char** argv) {
   std::string tok_source;
   std::string tok_path = args.has("tokenizer") ? args.get("tokenizer") : "";
   if (tok_path.empty() && arch == "qwen2.5-0.5b") tok_path = find_real_qwen_tokenizer();
+  // The preset: its classes train the compact tokenizer; its train.geometry_frame (if stated) is
+  // the model's, since the LM scorer refuses a model whose frame differs from the preset's.
+  // With --tokenizer it is read only when the file is there (the default path may not be).
+  std::optional<DatasetPreset> preset;
+  if (tok_path.empty() || fs::exists(args.get("config"))) preset = load_preset(args.get("config"));
+  model::GeometryFrame frame = model::GeometryFrame::Absolute;
+  if (preset) {
+    const YAML::Node train = preset->section("train");
+    if (train && train.IsMap() && train["geometry_frame"] && train["geometry_frame"].IsScalar())
+      frame = model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset->path + ": train.geometry_frame");
+  }
   if (!tok_path.empty()) {
     tok = std::make_shared<Tokenizer>(Tokenizer::from_file(tok_path));
     tok_source = tok_path;
   } else {
-    const DatasetPreset preset = load_preset(args.get("config"));
-    tok = model::compact_prompt_tokenizer(preset.split, arch == "tiny" ? 512 : 2048);
+    tok = model::compact_prompt_tokenizer(preset->split, arch == "tiny" ? 512 : 2048);
     tok_source = "compact BPE trained on NOVA prompts (" + args.get("config") + ")";
   }
   if (!tok->token_id("<box>")) tok->add_special_token("<box>");
@@ -95,6 +110,7 @@ int run_init(int argc, char** argv) {
     cfg.vocab_size = ((tok->vocab_size() + 63) / 64) * 64;  // the embedding covers every token id
   }
   auto m = model::make_random_nova_lm(cfg, tok, init);
+  m->geo->geometry_frame = frame;  // saved in geo_components.safetensors' metadata
   const DType dtype = dt == "bf16" ? DType::BF16 : DType::F32;
   model::cast_decoder_in_place(*m, dtype);  // not held twice while it is written
   model::write_model_dir(*m, out, dtype);
@@ -103,6 +119,7 @@ int run_init(int argc, char** argv) {
               cfg.intermediate_size, cfg.vocab_size, dt.c_str());
   std::printf("tokenizer: %s (%d ids; <box> = %d, ' Yes' = %d, ' No' = %d)\n", tok_source.c_str(), tok->vocab_size(),
               m->box_id, m->yes_id, m->no_id);
+  std::printf("geometry frame: %s\n", model::to_string(frame));
   return 0;
 }
 

@@ -21,13 +21,13 @@ check unknown_scorer "unknown scorer 'oracel'" \
 if "$NOVA" version | grep -q "language-model scorer: built"; then  # the LM cases need libtorch
   check model_split "was trained with Base [car, cyclist] / Novel [pedestrian], but $SRC/configs/nuscenes.yaml has Base" \
     "$NOVA" track --config "$SRC/configs/nuscenes.yaml" --data "$T/nus" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_model_split"
-  sed 's/geometry_frame: absolute/geometry_frame: track_relative/' "$SRC/configs/kitti.yaml" > "$T/relative.yaml"
+  sed 's/geometry_frame: track_extrapolated/geometry_frame: track_relative/' "$SRC/configs/kitti.yaml" > "$T/relative.yaml"
   sed -i "s#model: models/nova-tiny-kitti#model: $SRC/models/nova-tiny-kitti#" "$T/relative.yaml"
-  check model_frame "uses the absolute geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
+  check model_frame "uses the track_extrapolated geometry frame, but $T/relative.yaml says train.geometry_frame: track_relative" \
     "$NOVA" track --config "$T/relative.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --out "$T/out_model_frame"
   printf 'extends: %s\ntrain: {geometry: text}\n' "$SRC/configs/kitti.yaml" > "$T/text_trained.yaml"
   check prompt_geometry "$T/text_trained.yaml: lm.geometry is box but train.geometry is text" \
-    "$NOVA" track --config "$T/text_trained.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_prompt_geometry"
+    "$NOVA" track --config "$T/text_trained.yaml" --data "$T/kitti" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti-extrapolated" --out "$T/out_prompt_geometry"
 fi
 sed 's/fp_classes: {car: 3, pedestrian: 2, truck: 1, bicycle: 1}/fp_classes: {car: 3, pedestrain: 2, truck: 1, bicycle: 1}/' \
   "$SRC/configs/sim/nuscenes.yaml" > "$T/sim_bad.yaml"

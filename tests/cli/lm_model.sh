@@ -14,6 +14,10 @@ for f in config.json model.safetensors tokenizer.json geo_components.safetensors
   [ -s "$tmp/tiny/$f" ] || fail "missing $f"
 done
 grep -q '"num_hidden_layers": 4' "$tmp/tiny/config.json" || fail "config.json layers"
+# The model gets the preset's train.geometry_frame (configs/kitti.yaml: track_extrapolated), in its
+# geo_components metadata, so that the preset scores it; a preset that states none gives absolute.
+grep -qx "geometry frame: track_extrapolated" "$tmp/init.txt" || fail "init frame: $(cat "$tmp/init.txt")"
+grep -q '"nova.geometry_frame":"track_extrapolated"' "$tmp/tiny/geo_components.safetensors" || fail "frame not in the metadata"
 "$nova" model info --model "$tmp/tiny" > "$tmp/info.txt" || fail "model info"
 grep -q "4 layers, hidden 128, heads 4/2" "$tmp/info.txt" || fail "info: $(cat "$tmp/info.txt")"
 # A second init into the same directory refuses to overwrite it.

@@ -101,12 +101,26 @@ TEST(Preset, TheKittiVariantsExtendTheDefaultPreset) {
   const DatasetPreset gated = load_preset(dir + "kitti_lm_motion_gated.yaml");
   EXPECT_EQ(release.split.classes(), kitti.split.classes());
   EXPECT_EQ(YAML::Dump(release.section("kinematic")), YAML::Dump(kitti.section("kinematic")));
-  EXPECT_EQ(YAML::Dump(gated.section("train")), YAML::Dump(kitti.section("train")));
+  // Both keep the release's features and their model (models/nova-tiny-kitti): the geometry frame
+  // and budget differ from configs/kitti.yaml's recipe, nothing else of train: does.
+  YAML::Node gated_train = YAML::Clone(gated.section("train")), kitti_train = YAML::Clone(kitti.section("train"));
+  EXPECT_EQ(gated_train["geometry_frame"].as<std::string>(), "absolute");
+  EXPECT_EQ(kitti_train["geometry_frame"].as<std::string>(), "track_extrapolated");
+  EXPECT_EQ(gated_train["scratch"]["epochs"].as<int>(), 1);
+  EXPECT_EQ(kitti_train["scratch"]["epochs"].as<int>(), 4);
+  for (YAML::Node* t : {&gated_train, &kitti_train}) {
+    (*t).remove("geometry_frame");
+    (*t)["scratch"].remove("epochs");
+  }
+  EXPECT_EQ(YAML::Dump(gated_train), YAML::Dump(kitti_train));
+  EXPECT_EQ(YAML::Dump(release.section("train")), YAML::Dump(gated.section("train")));
   EXPECT_TRUE(kitti.section("lm")["kinematic_prior"]);
   EXPECT_FALSE(release.section("lm")["kinematic_prior"]);
   EXPECT_FALSE(gated.section("lm")["kinematic_prior"]);
   EXPECT_EQ(gated.section("lm")["tracker"]["motion"].as<std::string>(), "constant_velocity");
-  EXPECT_EQ(release.section("lm")["model"].as<std::string>(), kitti.section("lm")["model"].as<std::string>());
+  EXPECT_EQ(release.section("lm")["model"].as<std::string>(), "models/nova-tiny-kitti");
+  EXPECT_EQ(gated.section("lm")["model"].as<std::string>(), "models/nova-tiny-kitti");
+  EXPECT_EQ(kitti.section("lm")["model"].as<std::string>(), "models/nova-tiny-kitti-extrapolated");
 }
 
 TEST(Preset, TheNuScenesVariantsExtendTheDefaultPreset) {
