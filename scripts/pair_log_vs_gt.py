@@ -122,7 +122,7 @@ def main():
                 continue  # a pair the prior rejected: not one the veto could have refused
             try:
                 frame = int(r["frame"])
-                p, vetoed = float(r["p_refiner"]), r["vetoed"] == "1"
+                p, vetoed, p_prior = float(r["p_refiner"]), r["vetoed"] == "1", float(r["p_prior"])
                 tx, ty, dx, dy = (float(r[k]) for k in ("track_x", "track_y", "det_x", "det_y"))
             except (TypeError, ValueError):
                 sys.exit(f"{a.pair_log}:{n}: malformed row")
@@ -135,10 +135,6 @@ def main():
                 unlabelled += 1
                 continue
             det_id = nearest_id(here, dx, dy, a.det_radius)
-            try:
-                p_prior = float(r["p_prior"])
-            except (KeyError, TypeError, ValueError):
-                sys.exit(f"{a.pair_log}:{n}: malformed row")
             rows.append((r["label"], track_id == det_id, p, vetoed, p_prior, det_id is None))
     print(f"{len(rows)} labelled pairs, {unlabelled} on tracks near no ground truth")
     for cls in sorted({x[0] for x in rows}) + ["all"]:

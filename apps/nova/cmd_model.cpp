@@ -8,14 +8,12 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "cli.hpp"
+#include "nova/assoc/lm/lm_scorer_factory.hpp"
 #include "nova/core/error.hpp"
 #include "nova/data/preset.hpp"
 #include "nova/model/model_init.hpp"
 #include "nova/model/nova_lm.hpp"
-#include "nova/model/prompt.hpp"
 #include "nova/model/qwen2_model.hpp"
 #include "nova/model/tokenizer.hpp"
 
@@ -90,12 +88,8 @@ int run_init(int argc, char** argv) {
   // With --tokenizer it is read only when the file is there (the default path may not be).
   std::optional<DatasetPreset> preset;
   if (tok_path.empty() || fs::exists(args.get("config"))) preset = load_preset(args.get("config"));
-  model::GeometryFrame frame = model::GeometryFrame::Absolute;
-  if (preset) {
-    const YAML::Node train = preset->section("train");
-    if (train && train.IsMap() && train["geometry_frame"] && train["geometry_frame"].IsScalar())
-      frame = model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset->path + ": train.geometry_frame");
-  }
+  const model::GeometryFrame frame =
+      (preset ? preset_geometry_frame(*preset) : std::nullopt).value_or(model::GeometryFrame::Absolute);
   if (!tok_path.empty()) {
     tok = std::make_shared<Tokenizer>(Tokenizer::from_file(tok_path));
     tok_source = tok_path;

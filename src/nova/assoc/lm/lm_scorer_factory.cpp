@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,13 +56,12 @@ void check_model_class_split(const std::string& model_dir, const nova::DatasetPr
 
 // The preset's train.geometry_frame, when it states one, must be the model's (saved with the model).
 void check_model_geometry_frame(const nova::model::NovaLm& m, const std::string& model_dir, const nova::DatasetPreset& preset) {
-  const YAML::Node train = preset.section("train");
-  if (!train || !train.IsMap() || !train["geometry_frame"] || !train["geometry_frame"].IsScalar()) return;
-  const auto want = nova::model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset.path + ": train.geometry_frame");
-  if (want != m.geo->geometry_frame)
+  const std::optional<nova::model::GeometryFrame> want = nova::preset_geometry_frame(preset);
+  if (!want) return;
+  if (*want != m.geo->geometry_frame)
     throw nova::Error("model " + model_dir + " uses the " + nova::model::to_string(m.geo->geometry_frame) +
                       " geometry frame, but " + preset.path + " says train.geometry_frame: " +
-                      nova::model::to_string(want));
+                      nova::model::to_string(*want));
 }
 
 // The preset's train.geometry, when it states one, must be how the scorer writes boxes (lm.geometry):
@@ -77,6 +77,12 @@ void check_prompt_geometry(nova::model::GeometryMode scoring, const nova::Datase
 }
 
 }  // namespace
+
+std::optional<model::GeometryFrame> preset_geometry_frame(const DatasetPreset& preset) {
+  const YAML::Node train = preset.section("train");
+  if (!train || !train.IsMap() || !train["geometry_frame"] || !train["geometry_frame"].IsScalar()) return std::nullopt;
+  return model::parse_geometry_frame(train["geometry_frame"].Scalar(), preset.path + ": train.geometry_frame");
+}
 
 nova::ScorerSetup make_lm_scorer(const nova::ScorerContext& ctx) {
   std::map<std::string, std::string> overrides;

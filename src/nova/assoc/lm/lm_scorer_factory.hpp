@@ -5,9 +5,17 @@
 // preset's `tracker:` section and `lm.tracker:` on top (docs/design.md §1.5), or refining the
 // kinematic scorer (lm.kinematic_prior, assoc/prior_fused_scorer.hpp), which then keeps its own
 // lifecycle (tracker: + kinematic.tracker:) with `lm.tracker:` on top.
+#include <optional>
+
 #include "nova/assoc/scorer_registry.hpp"
+#include "nova/model/prompt.hpp"
 
 namespace nova {
+
+// The geometry frame a preset's models must have: its train.geometry_frame, when it states one
+// (nullopt otherwise). The scorer refuses a model in another frame; `nova model init` gives a new
+// model this one. Throws "PRESET: train.geometry_frame: unknown geometry frame ..." on a bad word.
+std::optional<model::GeometryFrame> preset_geometry_frame(const DatasetPreset& preset);
 
 // Options: model, adapter, and the `--scorer-opt` keys of lm_config.hpp. Throws nova::Error (one
 // line) on a missing or mismatched model.
