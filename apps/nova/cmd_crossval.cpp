@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -27,6 +28,7 @@
 #include "nova/data/preset.hpp"
 #include "nova/eval/report.hpp"
 #include "nova/experiment/crossval.hpp"
+#include "nova/experiment/nested_choice.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -114,6 +116,10 @@ int run_crossval_cmd(int argc, char** argv) {
       .option("scorer-opt", "K=V,...", "extra scorer options")
       .option("threads", "N", "torch threads for training", "2")
       .option("epochs", "N", "override the preset's training epochs")
+      .option("choose-veto", "V1,V2,...",
+              "choose the lm's veto per class out-of-fold: for each fold, an inner crossval over its training folds\n"
+              "tracks with each value, and each class keeps the value of its best sAMOTA + HOTA (AMOTA + HOTA on\n"
+              "nuScenes); ties keep the earlier value")
       .flag("quiet", "no per-fold progress");
   if (!args.parse(argc, argv)) return 0;
 
@@ -144,20 +150,35 @@ int run_crossval_cmd(int argc, char** argv) {
     throw nova::Error("--epochs must be in [1, 1000]");
   const fs::path out(args.get("out"));
   const bool quiet = args.get_flag("quiet");
+  nova::NestedChoice veto_choice{"veto", {}};
+  if (args.has("choose-veto")) {
+    for (const std::string& v : nova::split_name_list(args.get("choose-veto"), "--choose-veto")) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(x >= 0 && x <= 1))
+        throw nova::Error("--choose-veto: '" + v + "' is not a number in [0, 1]");
+      veto_choice.values.push_back(v);
+    }
+    if (k < 3) throw nova::Error("--choose-veto needs --folds >= 3 (an inner crossval over the training folds)");
+    if (std::find(scorers.begin(), scorers.end(), "lm") == scorers.end())
+      throw nova::Error("--choose-veto chooses the lm scorer's veto, but --scorers has no lm");
+  }
 
   std::fprintf(stderr, "# nova crossval: preset %s, data %s, %zu sequences in %d folds, scorers %s\n", preset.path.c_str(),
                args.get("data").c_str(), names.size(), k, join(scorers, ", ").c_str());
   for (int f = 0; f < k; ++f) std::fprintf(stderr, "#   fold %d: %s\n", f + 1, join(folds[f], " ").c_str());
 
-  // One model per fold, trained once and shared by every scorer that needs a model.
-  std::map<int, std::string> trained;
-  auto train = [&](int fold, const std::vector<std::string>& training) {
-    if (auto it = trained.find(fold); it != trained.end()) return it->second;
-    const std::string dir = (out / "models" / ("fold" + std::to_string(fold + 1))).string();
+  // One model per training set, trained once and shared by every scorer that needs a model: the
+  // outer folds' (OUT/models/fold<k>) and, for --choose-veto, the inner ones trained without two
+  // folds (OUT/models/without<a>_<b>; the inner crossvals of outer folds a and b share it).
+  std::map<std::string, std::string> trained;
+  auto train_in = [&](const std::string& name, const std::vector<std::string>& training) {
+    if (auto it = trained.find(name); it != trained.end()) return it->second;
+    const std::string dir = (out / "models" / name).string();
     if (fs::exists(fs::path(dir) / "config.json") && fs::exists(fs::path(dir) / "training.json")) {
-      std::fprintf(stderr, "# fold %d: reusing the model in %s\n", fold + 1, dir.c_str());
+      std::fprintf(stderr, "# %s: reusing the model in %s\n", name.c_str(), dir.c_str());
     } else {
-      std::fprintf(stderr, "# fold %d: training on %s\n", fold + 1, join(training, " ").c_str());
+      std::fprintf(stderr, "# %s: training on %s\n", name.c_str(), join(training, " ").c_str());
       std::vector<std::string> a = {"--config", preset.path, "--data", args.get("data"), "--out", dir,
                                     "--sequences", join(training), "--val-sequences", "none",
                                     "--threads", std::to_string(threads), "--no-progress",
@@ -165,8 +186,11 @@ int run_crossval_cmd(int argc, char** argv) {
       if (args.has("epochs")) a.insert(a.end(), {"--epochs", args.get("epochs")});
       nova::cli::run_command("", "train", a);
     }
-    trained[fold] = dir;
+    trained[name] = dir;
     return dir;
+  };
+  auto train = [&](int fold, const std::vector<std::string>& training) {
+    return train_in("fold" + std::to_string(fold + 1), training);
   };
 
   nlohmann::ordered_json summary;
@@ -180,6 +204,59 @@ int run_crossval_cmd(int argc, char** argv) {
     const bool needs_model = scorer == "lm" && !args.has("model");
     if (needs_model) hooks.train = train;
     if (!quiet) hooks.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+    nlohmann::ordered_json choice_log = nlohmann::ordered_json::array();
+    if (scorer == "lm" && !veto_choice.values.empty()) {
+      hooks.choose = [&](int f, const std::vector<std::string>& training) {
+        // Inner folds: the other outer folds, each tracked by a model trained without it and without f.
+        std::vector<std::vector<std::string>> inner;
+        std::vector<int> outer_of;
+        for (int g = 0; g < k; ++g)
+          if (g != f) {
+            inner.push_back(folds[g]);
+            outer_of.push_back(g);
+          }
+        std::vector<nova::Sequence> subset;
+        for (const auto& sq : sequences)
+          if (std::find(training.begin(), training.end(), sq.name) != training.end()) subset.push_back(sq);
+        nova::CrossvalHooks ih;
+        if (needs_model)
+          ih.train = [&](int j, const std::vector<std::string>& inner_training) {
+            const int a = std::min(f, outer_of[j]) + 1, b = std::max(f, outer_of[j]) + 1;
+            return train_in("without" + std::to_string(a) + "_" + std::to_string(b), inner_training);
+          };
+        const fs::path cdir = out / scorer / "choice" / ("fold" + std::to_string(f + 1));
+        auto score = [&](const std::vector<nova::SequenceResult>& results, const std::vector<std::string>& names,
+                         const std::string& value) {
+          const fs::path vdir = cdir / ("veto_" + value);
+          format->write_results((vdir / "results").string(), args.get("data"), results);
+          const std::string js = (vdir / "eval.json").string();
+          evaluate(preset, format_name, args.get("data"), (vdir / "results").string(), &names, js, vdir.string());
+          std::map<std::string, double> per_class;
+          const std::string primary = format_name == "nuscenes" ? "AMOTA" : "sAMOTA";
+          for (const auto& [row, m] : report_rows(js)) {
+            std::string lower = row;
+            std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+            const auto gt = m.find("GT");
+            if (gt != m.end() && !(gt->second > 0)) continue;  // no ground truth here: says nothing
+            if (m.count(primary) && m.count("HOTA")) per_class[lower] = m.at(primary) + m.at("HOTA");
+          }
+          if (!quiet) {
+            std::string line = "  fold " + std::to_string(f + 1) + " choice: veto " + value + " on the training folds:";
+            for (const auto& [c, v] : per_class) line += " " + c + " " + std::to_string(100 * v).substr(0, 6);
+            std::fprintf(stderr, "%s\n", line.c_str());
+          }
+          return per_class;
+        };
+        const nova::ClassChoice c =
+            nova::choose_per_class(preset, subset, inner, scorer, options, ih, veto_choice, score);
+        nlohmann::ordered_json jf;
+        jf["fold"] = f + 1;
+        jf["chosen"] = c.options;
+        jf["scores"] = c.scores;
+        choice_log.push_back(jf);
+        return c.options;
+      };
+    }
     const nova::CrossvalRun run = nova::run_crossval(preset, sequences, folds, scorer, options, hooks);
 
     const fs::path dir = out / scorer;
@@ -242,6 +319,7 @@ int run_crossval_cmd(int argc, char** argv) {
       }
       js["rows"][row] = jr;
     }
+    if (!choice_log.empty()) js["choice"] = choice_log;
     summary["scorers"][scorer] = js;
   }
   nova::write_file_atomic((out / "summary.json").string(), summary.dump(2) + "\n");

@@ -392,3 +392,28 @@ TEST(PriorFusedScorer, BadSettingsAreErrors) {
   EXPECT_THROW(make(bad_distance), Error);
   EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
 }
+
+TEST(PriorFusedScorer, AClassVetoReplacesTheVetoForThatClassOnly) {
+  // One car track, one accepted candidate (p 0.45); the refiner says 0.1. veto 0.5 vetoes it; a car
+  // veto of 0.05 spares it; a pedestrian veto of 0.05 changes nothing for the car.
+  auto vetoed = [](PriorFusion f) {
+    std::vector<std::pair<int, int>> asked;
+    PairScores s;
+    return score_car_row({0.45f}, [](int, double) { return 0.1; }, f, asked, s).stats.vetoed;
+  };
+  PriorFusion f{0.0, 0.5};
+  EXPECT_EQ(vetoed(f), 1);
+  f.class_veto["pedestrian"] = 0.05;
+  EXPECT_EQ(vetoed(f), 1);
+  f.class_veto["car"] = 0.05;
+  EXPECT_EQ(vetoed(f), 0);
+  PriorFusion only_car{0.0, 0.0};
+  only_car.class_veto["car"] = 0.2;
+  EXPECT_EQ(vetoed(only_car), 1);
+  EXPECT_EQ(only_car.veto_for("car"), 0.2);
+  EXPECT_EQ(only_car.veto_for("cyclist"), 0.0);
+  PriorFusion bad;
+  bad.class_veto["car"] = 1.5;
+  EXPECT_THROW(PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), bad),
+               Error);
+}

@@ -28,6 +28,8 @@ float at_least(double value, double thr) {
 std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.weight >= 0) || !std::isfinite(f.weight)) return "weight: must be >= 0";
   if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
+  for (const auto& [label, v] : f.class_veto)
+    if (!(v >= 0 && v <= 1)) return "classes: " + label + ": veto: must be in [0, 1]";
   if (!(f.veto_margin >= 0 && f.veto_margin <= 1)) return "veto_margin: must be in [0, 1]";
   if (!(f.rescue >= 0 && f.rescue <= 1)) return "rescue: must be in [0, 1]";
   if (!(f.rescue_distance >= 0) || !std::isfinite(f.rescue_distance)) return "rescue_distance: must be >= 0";
@@ -54,9 +56,11 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refine_mask_.cols = cols;
   refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
   row_threshold_.resize(static_cast<std::size_t>(rows));
+  row_veto_.resize(static_cast<std::size_t>(rows));
   std::size_t asked = 0;
   for (int r = 0; r < rows; ++r) {
     const double thr = row_threshold_[r] = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
+    row_veto_[r] = fusion_.veto_for(req.tracks[r]->label);
     for (int c = 0; c < cols; ++c) {
       if (!scores.was_evaluated(r, c)) continue;
       if (!(scores.at(r, c) >= thr)) {
@@ -98,7 +102,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
       }
       ++stats_.refined;
       const double m = margin(scores.at(r, c), thr);
-      const bool veto = q < fusion_.veto && m <= fusion_.veto_margin;
+      const bool veto = q < row_veto_[r] && m <= fusion_.veto_margin;
       scores.set_confidence(r, c, static_cast<float>(q));  // the LM's judgement, kept for hit credit
       if (observer_)
         observer_(RefinedCell{req.frame, *req.tracks[r], c, req.detections[c], scores.at(r, c), q, veto});

@@ -21,6 +21,7 @@
 // motion prior is measured against the prior alone (docs/experiments/lm_tracking.md).
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,13 @@ struct PriorFusion {
   // this [m]; 0 = every gated pair (where the tracker has no gate, e.g. the KITTI presets, every
   // pair of the class would otherwise be a rescue question).
   double rescue_distance = 0;
+  // Per track class (label → veto), in place of `veto` for that class's tracks; e.g. chosen per
+  // class out-of-fold by `nova crossval --choose-veto`. Empty = `veto` for every class.
+  std::map<std::string, double> class_veto;
+  double veto_for(const std::string& track_label) const {
+    const auto it = class_veto.find(track_label);
+    return it == class_veto.end() ? veto : it->second;
+  }
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
 std::string prior_fusion_error(const PriorFusion& f);
@@ -107,6 +115,7 @@ class PriorFusedScorer : public PairScorer {
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
+  std::vector<double> row_veto_;       // the veto for each row's track class
   RefinedCellObserver observer_;
 };
 

@@ -39,6 +39,10 @@ CrossvalRun run_crossval(const DatasetPreset& preset, const std::vector<Sequence
       out.model_dir = hooks.train(f, out.training);
       ctx.options["model"] = out.model_dir;
     }
+    if (hooks.choose) {
+      out.chosen = hooks.choose(f, out.training);
+      for (const auto& [k, v] : out.chosen) ctx.options[k] = v;
+    }
     ScorerSetup setup = make_scorer(scorer, ctx);
     std::vector<Sequence> held;
     for (const Sequence& s : sequences)
@@ -58,6 +62,7 @@ CrossvalRun run_crossval(const DatasetPreset& preset, const std::vector<Sequence
       for (const auto& n : out.held_out) line += " " + n;
       line += " (" + std::to_string(out.frames) + " frames";
       if (!out.model_dir.empty()) line += ", model " + out.model_dir;
+      for (const auto& [k, v] : out.chosen) line += ", " + k + " " + v;
       line += ")";
       if (const std::string c = changed_associations_line(scorer, out.stats); !c.empty()) line += "; " + c;
       hooks.progress(line);

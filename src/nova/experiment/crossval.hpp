@@ -7,8 +7,10 @@
 //   CrossvalRun run = run_crossval(preset, sequences, folds, "lm", options, hooks);
 //   // run.results: every sequence once, tracked by the fold that held it out
 //
-// What is data-driven in a scorer (today: the LM's weights) is made by hooks.train from the
-// training folds; the preset's settings are fixed before the run.
+// What is data-driven in a scorer is made from the training folds only: the LM's weights by
+// hooks.train, and scorer settings chosen on data by hooks.choose (e.g. the per-class veto chosen by
+// an inner crossval over the training folds, experiment/nested_choice.hpp). Every other setting
+// is the preset's, fixed before the run.
 #include <functional>
 #include <map>
 #include <string>
@@ -29,6 +31,9 @@ struct CrossvalHooks {
   // Makes the fold's model from the training folds' sequence names; returns its directory, passed
   // to the scorer as option "model". Unset: the scorer's options are used as given in every fold.
   std::function<std::string(int fold, const std::vector<std::string>& training)> train;
+  // Chooses scorer options from the training folds' sequence names only; what it returns is added
+  // to the fold's scorer options (after hooks.train, which it may call for inner models). Unset: none.
+  std::function<std::map<std::string, std::string>(int fold, const std::vector<std::string>& training)> choose;
   std::function<void(const std::string& line)> progress;  // one line per fold (may be unset)
 };
 
@@ -36,6 +41,7 @@ struct FoldOutcome {
   int fold = 0;
   std::vector<std::string> held_out, training;
   std::string model_dir;   // "" when the scorer needs none (or --model was given)
+  std::map<std::string, std::string> chosen;  // hooks.choose's options for this fold
   RunStats stats;
   double track_seconds = 0;
   long frames = 0;

@@ -177,3 +177,33 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   EXPECT_NE(error_of("0.1").find("lm.kinematic_prior: expected a map"), std::string::npos);
   EXPECT_NE(error_of("{veto: .nan}").find("veto"), std::string::npos);
 }
+
+TEST(LmConfig, APerClassVetoComesFromThePresetOrTheCommandLineAndNamesAKnownClass) {
+  const DatasetPreset p = load_preset(
+      write_preset("lm:\n  model: m\n  kinematic_prior: {veto: 0.08, classes: {car: {veto: 0.02}}}\n").string());
+  LmConfig c = parse_lm_config(p, {});
+  ASSERT_TRUE(c.kinematic_prior);
+  EXPECT_EQ(c.kinematic_prior->class_veto, (std::map<std::string, double>{{"car", 0.02}}));
+  EXPECT_DOUBLE_EQ(c.kinematic_prior->veto_for("car"), 0.02);
+  EXPECT_DOUBLE_EQ(c.kinematic_prior->veto_for("pedestrian"), 0.08);
+  EXPECT_NE(format_lm_config(c).find("classes: {car: {veto: 0.02}}"), std::string::npos) << format_lm_config(c);
+  // --scorer-opt veto.<class>=V (what `nova crossval --choose-veto` passes) adds or replaces one.
+  c = parse_lm_config(p, {{"veto.pedestrian", "0.16"}, {"veto.car", "0"}});
+  EXPECT_EQ(c.kinematic_prior->class_veto, (std::map<std::string, double>{{"car", 0.0}, {"pedestrian", 0.16}}));
+  auto error_of = [&](const std::string& body, std::map<std::string, std::string> o) -> std::string {
+    try {
+      parse_lm_config(load_preset(write_preset("lm:\n  model: m\n  kinematic_prior: " + body + "\n").string()), o);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_of("{classes: {truck: {veto: 0.1}}}", {}).find("lm.kinematic_prior.classes.truck: 'truck' is not one of the preset's classes"),
+            std::string::npos);
+  EXPECT_NE(error_of("{classes: {car: {veto: 2}}}", {}).find("veto: must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(error_of("{classes: {car: {vet: 0.1}}}", {}).find("lm.kinematic_prior.classes.car.vet: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("{classes: {car: 0.1}}", {}).find("expected a map {veto: V}"), std::string::npos);
+  EXPECT_NE(error_of("{veto: 0.1}", {{"veto.bus", "0.1"}}).find("--scorer-opt veto.bus: 'bus' is not one of the preset's classes"),
+            std::string::npos);
+}

@@ -1,5 +1,6 @@
 #include "nova/assoc/lm/lm_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -61,7 +62,30 @@ const ConfigKeys<F>& prior_keys() {
 std::string format_prior(const PriorFusion& f) {
   std::string s;
   for (const auto& k : prior_keys().keys()) s += (s.empty() ? "" : ", ") + k.name + ": " + *k.write(f);
+  if (!f.class_veto.empty()) {
+    std::string c;
+    for (const auto& [label, v] : f.class_veto) {
+      std::ostringstream os;
+      os << v;
+      c += (c.empty() ? "" : ", ") + label + ": {veto: " + os.str() + "}";
+    }
+    s += ", classes: {" + c + "}";
+  }
   return "{" + s + "}";
+}
+
+// One class's veto (lm.kinematic_prior.classes.<label>.veto or --scorer-opt veto.<label>=V);
+// `label` must be one of the preset's classes.
+void set_class_veto(const DatasetPreset& preset, const std::string& where, const std::string& label,
+                    const YAML::Node& value, PriorFusion& f) {
+  const auto classes = preset.split.classes();
+  if (std::find(classes.begin(), classes.end(), label) == classes.end())
+    throw Error(where + ": '" + label + "' is not one of the preset's classes");
+  PriorFusion one;
+  YAML::Node m;
+  m["veto"] = value;
+  prior_keys().apply(m, where, "", one);
+  f.class_veto[label] = one.veto;
 }
 
 }  // namespace
@@ -75,9 +99,20 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
   if (const YAML::Node kp = n ? n["kinematic_prior"] : YAML::Node(); kp && !kp.IsNull()) {
     const std::string where = "lm.kinematic_prior";
     if (!kp.IsMap()) throw Error(path + ": " + where + ": expected a map {weight, veto, veto_margin, suppress_vetoed, rescue, rescue_distance}");
-    check_known_keys(kp, path, where, prior_keys().names());
+    check_known_keys(kp, path, where, joined_names({prior_keys().names(), {"classes"}}));
     PriorFusion f;
-    prior_keys().apply(kp, path, where, f);
+    prior_keys().apply(kp, path, where, f);  // the table's keys; classes: below
+    if (const YAML::Node cls = kp["classes"]; cls && !cls.IsNull()) {
+      if (!cls.IsMap()) throw Error(path + ": " + where + ".classes: expected a map {class: {veto: V}}");
+      for (const auto& it : cls) {
+        const std::string label = it.first.as<std::string>();
+        const std::string cw = path + ": " + where + ".classes." + label;
+        if (!it.second.IsMap()) throw Error(cw + ": expected a map {veto: V}");
+        check_known_keys(it.second, path, where + ".classes." + label, {"veto"});
+        if (!it.second["veto"]) throw Error(cw + ": veto: missing");
+        set_class_veto(preset, cw, label, it.second["veto"], f);
+      }
+    }
     c.kinematic_prior = f;
   }
   // A relative model path in a preset is relative to the repository root the preset lives in
@@ -99,6 +134,8 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
       YAML::Node m;
       m[k] = value;
       prior_keys().apply(m, "--scorer-opt", "", *c.kinematic_prior);
+    } else if (k.rfind("veto.", 0) == 0 && c.kinematic_prior) {  // veto.<class>=V: that class's veto
+      set_class_veto(preset, "--scorer-opt " + k, k.substr(5), value, *c.kinematic_prior);
     } else {
       throw Error("--scorer-opt " + k + ": unknown lm scorer option");
     }
@@ -112,6 +149,8 @@ std::string lm_config_reference() {
          "| `kinematic_prior` | mapping \\| none | (none) | the LM refines the kinematic scorer on the pairs it accepts "
          "(assoc/prior_fused_scorer.hpp); none = the LM alone (the release) |\n" +
          prior_keys().reference_rows("kinematic_prior.") +
+         "| `kinematic_prior.classes` | {class: {veto: V}} | (none) | a class's own veto in place of `veto` "
+         "(`--scorer-opt veto.<class>=V`; `nova crossval --choose-veto` chooses them out-of-fold) |\n" +
          "| `tracker` | tracker keys | (none) | overrides of the `tracker:` section for this scorer |\n";
 }
 
