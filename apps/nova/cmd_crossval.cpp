@@ -116,10 +116,11 @@ int run_crossval_cmd(int argc, char** argv) {
       .option("scorer-opt", "K=V,...", "extra scorer options")
       .option("threads", "N", "torch threads for training", "2")
       .option("epochs", "N", "override the preset's training epochs")
-      .option("choose-veto", "V1,V2,...",
-              "choose the lm's veto per class out-of-fold: for each fold, an inner crossval over its training folds\n"
-              "tracks with each value, and each class keeps the value of its best sAMOTA + HOTA (AMOTA + HOTA on\n"
-              "nuScenes); ties keep the earlier value")
+      .option("choose", "KEY=V1,V2,...",
+              "choose the lm's veto or weight (KEY) per class out-of-fold: for each fold, an inner crossval over its\n"
+              "training folds tracks with each value, and each class keeps the value of its best sAMOTA + HOTA\n"
+              "(AMOTA + HOTA on nuScenes); ties keep the earlier value. The other settings are the preset's and\n"
+              "--scorer-opt's")
       .flag("quiet", "no per-fold progress");
   if (!args.parse(argc, argv)) return 0;
 
@@ -150,26 +151,29 @@ int run_crossval_cmd(int argc, char** argv) {
     throw nova::Error("--epochs must be in [1, 1000]");
   const fs::path out(args.get("out"));
   const bool quiet = args.get_flag("quiet");
-  nova::NestedChoice veto_choice{"veto", {}};
-  if (args.has("choose-veto")) {
-    for (const std::string& v : nova::split_name_list(args.get("choose-veto"), "--choose-veto")) {
+  nova::NestedChoice choice;
+  if (args.has("choose")) {
+    const std::string spec = args.get("choose");
+    const std::size_t eq = spec.find('=');
+    choice.option = spec.substr(0, eq);
+    if (eq == std::string::npos || (choice.option != "veto" && choice.option != "weight"))
+      throw nova::Error("--choose: expected veto=V1,V2,... or weight=W1,W2,..., got '" + spec + "'");
+    for (const std::string& v : nova::split_name_list(spec.substr(eq + 1), "--choose")) {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(x >= 0 && x <= 1))
-        throw nova::Error("--choose-veto: '" + v + "' is not a number in [0, 1]");
-      veto_choice.values.push_back(v);
+      const bool in_range = choice.option == "veto" ? (x >= 0 && x <= 1) : (x >= 0 && std::isfinite(x));
+      if (end == v.c_str() || *end != '\0' || !in_range)
+        throw nova::Error("--choose " + choice.option + ": '" + v + "' is not a number in " +
+                          (choice.option == "veto" ? "[0, 1]" : "[0, inf)"));
+      choice.values.push_back(v);
     }
-    if (k < 3) throw nova::Error("--choose-veto needs --folds >= 3 (an inner crossval over the training folds)");
+    if (k < 3) throw nova::Error("--choose needs --folds >= 3 (an inner crossval over the training folds)");
     if (std::find(scorers.begin(), scorers.end(), "lm") == scorers.end())
-      throw nova::Error("--choose-veto chooses the lm scorer's veto, but --scorers has no lm");
+      throw nova::Error("--choose chooses a setting of the lm scorer, but --scorers has no lm");
   }
 
-  std::fprintf(stderr, "# nova crossval: preset %s, data %s, %zu sequences in %d folds, scorers %s\n", preset.path.c_str(),
-               args.get("data").c_str(), names.size(), k, join(scorers, ", ").c_str());
-  for (int f = 0; f < k; ++f) std::fprintf(stderr, "#   fold %d: %s\n", f + 1, join(folds[f], " ").c_str());
-
   // One model per training set, trained once and shared by every scorer that needs a model: the
-  // outer folds' (OUT/models/fold<k>) and, for --choose-veto, the inner ones trained without two
+  // outer folds' (OUT/models/fold<k>) and, for --choose, the inner ones trained without two
   // folds (OUT/models/without<a>_<b>; the inner crossvals of outer folds a and b share it).
   std::map<std::string, std::string> trained;
   auto train_in = [&](const std::string& name, const std::vector<std::string>& training) {
@@ -205,7 +209,7 @@ int run_crossval_cmd(int argc, char** argv) {
     if (needs_model) hooks.train = train;
     if (!quiet) hooks.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
     nlohmann::ordered_json choice_log = nlohmann::ordered_json::array();
-    if (scorer == "lm" && !veto_choice.values.empty()) {
+    if (scorer == "lm" && !choice.values.empty()) {
       hooks.choose = [&](int f, const std::vector<std::string>& training) {
         // Inner folds: the other outer folds, each tracked by a model trained without it and without f.
         std::vector<std::vector<std::string>> inner;
@@ -227,7 +231,7 @@ int run_crossval_cmd(int argc, char** argv) {
         const fs::path cdir = out / scorer / "choice" / ("fold" + std::to_string(f + 1));
         auto score = [&](const std::vector<nova::SequenceResult>& results, const std::vector<std::string>& names,
                          const std::string& value) {
-          const fs::path vdir = cdir / ("veto_" + value);
+          const fs::path vdir = cdir / (choice.option + "_" + value);
           format->write_results((vdir / "results").string(), args.get("data"), results);
           const std::string js = (vdir / "eval.json").string();
           evaluate(preset, format_name, args.get("data"), (vdir / "results").string(), &names, js, vdir.string());
@@ -236,19 +240,26 @@ int run_crossval_cmd(int argc, char** argv) {
           for (const auto& [row, m] : report_rows(js)) {
             std::string lower = row;
             std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+            const auto& cls = preset.split.classes();
+            if (std::find(cls.begin(), cls.end(), lower) == cls.end()) continue;  // Base, Novel, All
             const auto gt = m.find("GT");
             if (gt != m.end() && !(gt->second > 0)) continue;  // no ground truth here: says nothing
             if (m.count(primary) && m.count("HOTA")) per_class[lower] = m.at(primary) + m.at("HOTA");
           }
           if (!quiet) {
-            std::string line = "  fold " + std::to_string(f + 1) + " choice: veto " + value + " on the training folds:";
-            for (const auto& [c, v] : per_class) line += " " + c + " " + std::to_string(100 * v).substr(0, 6);
+            std::string line = "  fold " + std::to_string(f + 1) + " choice: " + choice.option + " " + value +
+                               " on the training folds, " + primary + " + HOTA:";
+            for (const auto& [c, v] : per_class) {
+              char buf[32];
+              std::snprintf(buf, sizeof buf, " %.2f", 100 * v);
+              line += " " + c + buf;
+            }
             std::fprintf(stderr, "%s\n", line.c_str());
           }
           return per_class;
         };
         const nova::ClassChoice c =
-            nova::choose_per_class(preset, subset, inner, scorer, options, ih, veto_choice, score);
+            nova::choose_per_class(preset, subset, inner, scorer, options, ih, choice, score);
         nlohmann::ordered_json jf;
         jf["fold"] = f + 1;
         jf["chosen"] = c.options;

@@ -393,7 +393,7 @@ TEST(PriorFusedScorer, BadSettingsAreErrors) {
   EXPECT_THROW(PriorFusedScorer(nullptr, std::make_unique<TableRefiner>(), PriorFusion{}), Error);
 }
 
-TEST(PriorFusedScorer, AClassVetoReplacesTheVetoForThatClassOnly) {
+TEST(PriorFusedScorer, AClassVetoOrWeightReplacesTheOneValueForThatClassOnly) {
   // One car track, one accepted candidate (p 0.45); the refiner says 0.1. veto 0.5 vetoes it; a car
   // veto of 0.05 spares it; a pedestrian veto of 0.05 changes nothing for the car.
   auto vetoed = [](PriorFusion f) {
@@ -412,6 +412,23 @@ TEST(PriorFusedScorer, AClassVetoReplacesTheVetoForThatClassOnly) {
   EXPECT_EQ(vetoed(only_car), 1);
   EXPECT_EQ(only_car.veto_for("car"), 0.2);
   EXPECT_EQ(only_car.veto_for("cyclist"), 0.0);
+  // A class weight re-ranks that class's cells only: 0.4 + max(0, 0.8333 − 0.5 · 0.9) · 0.6 = 0.63.
+  auto p_of_sure_cell = [](PriorFusion f) {
+    std::vector<std::pair<int, int>> asked;
+    PairScores s;
+    score_car_row({0.9f}, [](int, double) { return 0.1; }, f, asked, s);
+    return s.at(0, 0);
+  };
+  PriorFusion reranked{0.0, 0.0};
+  reranked.class_weight["pedestrian"] = 0.5;
+  EXPECT_FLOAT_EQ(p_of_sure_cell(reranked), 0.9f);
+  reranked.class_weight["car"] = 0.5;
+  EXPECT_NEAR(p_of_sure_cell(reranked), 0.63, 1e-6);
+  EXPECT_EQ(reranked.weight_for("cyclist"), 0.0);
+  PriorFusion bad_weight;
+  bad_weight.class_weight["car"] = -1;
+  EXPECT_THROW(PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), bad_weight),
+               Error);
   PriorFusion bad;
   bad.class_veto["car"] = 1.5;
   EXPECT_THROW(PriorFusedScorer(std::make_unique<KinematicScorer>(kitti_like()), std::make_unique<TableRefiner>(), bad),

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad input to the out-of-fold and open-vocabulary paths: each case prints ONE line, exits 2 and
 # writes nothing. More folds than sequences; a model trained with another class split; a model
-# whose geometry frame disagrees with the preset; --choose-veto values outside [0, 1] or too few folds; lm.geometry unlike train.geometry; a simulator preset naming an unknown class.
+# whose geometry frame disagrees with the preset; --choose values outside [0, 1] or too few folds; lm.geometry unlike train.geometry; a simulator preset naming an unknown class.
 # usage: crossval_bad_input.sh <nova> <source-dir> <shared-data-dir>
 set -u
 NOVA=$1
@@ -18,10 +18,10 @@ check too_many_folds "--folds 4 is more than the 3 sequences" \
   "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 4 --scorers kinematic --out "$T/out_too_many_folds"
 check unknown_scorer "unknown scorer 'oracel'" \
   "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --scorers kinematic,oracel --out "$T/out_unknown_scorer"
-check choose_veto_value "--choose-veto: '1.5' is not a number in [0, 1]" \
-  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 3 --choose-veto 0,1.5 --out "$T/out_choose_veto_value"
-check choose_veto_folds "--choose-veto needs --folds >= 3" \
-  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 2 --choose-veto 0.1 --out "$T/out_choose_veto_folds"
+check choose_veto_value "--choose veto: '1.5' is not a number in [0, 1]" \
+  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 3 --choose veto=0,1.5 --out "$T/out_choose_veto_value"
+check choose_veto_folds "--choose needs --folds >= 3" \
+  "$NOVA" crossval --config "$SRC/configs/kitti.yaml" --data "$T/kitti" --detector sim_ov --folds 2 --choose veto=0.1 --out "$T/out_choose_veto_folds"
 if "$NOVA" version | grep -q "language-model scorer: built"; then  # the LM cases need libtorch
   check model_split "was trained with Base [car, cyclist] / Novel [pedestrian], but $SRC/configs/nuscenes.yaml has Base" \
     "$NOVA" track --config "$SRC/configs/nuscenes.yaml" --data "$T/nus" --detector sim_ov --scorer lm --model "$SRC/models/nova-tiny-kitti" --out "$T/out_model_split"

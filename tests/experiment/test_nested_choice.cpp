@@ -1,4 +1,4 @@
-// Nested out-of-fold choice (`nova crossval --choose-veto`): a fold's chosen settings never see its
+// Nested out-of-fold choice (`nova crossval --choose veto=...`): a fold's chosen settings never see its
 // held-out sequences — a planted fold-specific artefact (an inner model "remembers" what it was
 // trained on and its scorer refuses those sequences; the inner scorer refuses the outer held-out
 // ones) passes through the nested driver — each class gets its own best value, ties keep the

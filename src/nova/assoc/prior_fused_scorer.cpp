@@ -30,6 +30,8 @@ std::string prior_fusion_error(const PriorFusion& f) {
   if (!(f.veto >= 0 && f.veto <= 1)) return "veto: must be in [0, 1]";
   for (const auto& [label, v] : f.class_veto)
     if (!(v >= 0 && v <= 1)) return "classes: " + label + ": veto: must be in [0, 1]";
+  for (const auto& [label, w] : f.class_weight)
+    if (!(w >= 0) || !std::isfinite(w)) return "classes: " + label + ": weight: must be >= 0";
   if (!(f.veto_margin >= 0 && f.veto_margin <= 1)) return "veto_margin: must be in [0, 1]";
   if (!(f.rescue >= 0 && f.rescue <= 1)) return "rescue: must be in [0, 1]";
   if (!(f.rescue_distance >= 0) || !std::isfinite(f.rescue_distance)) return "rescue_distance: must be >= 0";
@@ -57,10 +59,12 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
   refine_mask_.allowed.assign(static_cast<std::size_t>(rows) * cols, 0);
   row_threshold_.resize(static_cast<std::size_t>(rows));
   row_veto_.resize(static_cast<std::size_t>(rows));
+  row_weight_.resize(static_cast<std::size_t>(rows));
   std::size_t asked = 0;
   for (int r = 0; r < rows; ++r) {
     const double thr = row_threshold_[r] = prior_->yes_threshold(req.tracks[r]->label).value_or(0.0);
     row_veto_[r] = fusion_.veto_for(req.tracks[r]->label);
+    row_weight_[r] = fusion_.weight_for(req.tracks[r]->label);
     for (int c = 0; c < cols; ++c) {
       if (!scores.was_evaluated(r, c)) continue;
       if (!(scores.at(r, c) >= thr)) {
@@ -74,7 +78,7 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
         continue;
       }
       // Veto only: a cell the veto cannot touch needs no p_yes.
-      if (fusion_.weight == 0 && !(margin(scores.at(r, c), thr) <= fusion_.veto_margin)) continue;
+      if (row_weight_[r] == 0 && !(margin(scores.at(r, c), thr) <= fusion_.veto_margin)) continue;
       refine_mask_.allowed[static_cast<std::size_t>(r) * cols + c] = 1;
       ++asked;
     }
@@ -112,10 +116,11 @@ void PriorFusedScorer::score(const ScoreRequest& req, PairScores& scores) {
         ++stats_.vetoed;
         continue;
       }
-      if (fusion_.weight == 0) continue;  // veto only: the prior's p stays exactly as it was
+      const double weight = row_weight_[r];
+      if (weight == 0) continue;  // veto only: the prior's p stays exactly as it was
       // The prior's margin above its threshold, as a fraction of the room up to 1, shrinks by
       // weight · (1 − q) but stays >= 0: the refiner re-ranks, and only the veto rejects.
-      scores.set(r, c, at_least(thr + std::max(0.0, m - fusion_.weight * (1.0 - q)) * (1.0 - thr), thr));
+      scores.set(r, c, at_least(thr + std::max(0.0, m - weight * (1.0 - q)) * (1.0 - thr), thr));
     }
   }
 }

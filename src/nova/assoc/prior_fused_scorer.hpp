@@ -53,12 +53,17 @@ struct PriorFusion {
   // this [m]; 0 = every gated pair (where the tracker has no gate, e.g. the KITTI presets, every
   // pair of the class would otherwise be a rescue question).
   double rescue_distance = 0;
-  // Per track class (label → veto), in place of `veto` for that class's tracks; e.g. chosen per
-  // class out-of-fold by `nova crossval --choose-veto`. Empty = `veto` for every class.
-  std::map<std::string, double> class_veto;
+  // Per track class (label → value), in place of `veto` / `weight` for that class's tracks; e.g.
+  // chosen per class out-of-fold by `nova crossval --choose veto=...`. Empty = the one value for
+  // every class.
+  std::map<std::string, double> class_veto, class_weight;
   double veto_for(const std::string& track_label) const {
     const auto it = class_veto.find(track_label);
     return it == class_veto.end() ? veto : it->second;
+  }
+  double weight_for(const std::string& track_label) const {
+    const auto it = class_weight.find(track_label);
+    return it == class_weight.end() ? weight : it->second;
   }
 };
 // "" when `f` is valid, else what is wrong with it, e.g. "veto: must be in [0, 1]" (callers say where).
@@ -115,7 +120,7 @@ class PriorFusedScorer : public PairScorer {
   GateMask refine_mask_;   // cells the refiner is asked about
   PairScores refined_;     // its p_yes
   std::vector<double> row_threshold_;  // the prior's threshold for each row's track class
-  std::vector<double> row_veto_;       // the veto for each row's track class
+  std::vector<double> row_veto_, row_weight_;  // the veto and weight for each row's track class
   RefinedCellObserver observer_;
 };
 

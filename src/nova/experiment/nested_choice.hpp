@@ -1,5 +1,5 @@
 #pragma once
-// Nested out-of-fold choice of one scorer option per class (`nova crossval --choose-veto`).
+// Nested out-of-fold choice of one scorer option per class (`nova crossval --choose veto=...`).
 //
 // For an outer fold, the candidates are compared by an inner crossval over that fold's training
 // sequences only: each inner fold is tracked with a model that never saw it, with every candidate

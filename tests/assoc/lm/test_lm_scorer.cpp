@@ -178,7 +178,7 @@ TEST(LmConfig, KinematicPriorParsesAndRejectsBadValues) {
   EXPECT_NE(error_of("{veto: .nan}").find("veto"), std::string::npos);
 }
 
-TEST(LmConfig, APerClassVetoComesFromThePresetOrTheCommandLineAndNamesAKnownClass) {
+TEST(LmConfig, APerClassVetoOrWeightComesFromThePresetOrTheCommandLineAndNamesAKnownClass) {
   const DatasetPreset p = load_preset(
       write_preset("lm:\n  model: m\n  kinematic_prior: {veto: 0.08, classes: {car: {veto: 0.02}}}\n").string());
   LmConfig c = parse_lm_config(p, {});
@@ -187,9 +187,12 @@ TEST(LmConfig, APerClassVetoComesFromThePresetOrTheCommandLineAndNamesAKnownClas
   EXPECT_DOUBLE_EQ(c.kinematic_prior->veto_for("car"), 0.02);
   EXPECT_DOUBLE_EQ(c.kinematic_prior->veto_for("pedestrian"), 0.08);
   EXPECT_NE(format_lm_config(c).find("classes: {car: {veto: 0.02}}"), std::string::npos) << format_lm_config(c);
-  // --scorer-opt veto.<class>=V (what `nova crossval --choose-veto` passes) adds or replaces one.
-  c = parse_lm_config(p, {{"veto.pedestrian", "0.16"}, {"veto.car", "0"}});
+  // --scorer-opt veto.<class>=V (what `nova crossval --choose veto=...` passes) adds or replaces one.
+  c = parse_lm_config(p, {{"veto.pedestrian", "0.16"}, {"veto.car", "0"}, {"weight.cyclist", "0.5"}});
   EXPECT_EQ(c.kinematic_prior->class_veto, (std::map<std::string, double>{{"car", 0.0}, {"pedestrian", 0.16}}));
+  EXPECT_EQ(c.kinematic_prior->class_weight, (std::map<std::string, double>{{"cyclist", 0.5}}));
+  EXPECT_NE(format_lm_config(c).find("classes: {car: {veto: 0}, cyclist: {weight: 0.5}, pedestrian: {veto: 0.16}}"),
+            std::string::npos) << format_lm_config(c);
   auto error_of = [&](const std::string& body, std::map<std::string, std::string> o) -> std::string {
     try {
       parse_lm_config(load_preset(write_preset("lm:\n  model: m\n  kinematic_prior: " + body + "\n").string()), o);
@@ -203,7 +206,8 @@ TEST(LmConfig, APerClassVetoComesFromThePresetOrTheCommandLineAndNamesAKnownClas
   EXPECT_NE(error_of("{classes: {car: {veto: 2}}}", {}).find("veto: must be in [0, 1]"), std::string::npos);
   EXPECT_NE(error_of("{classes: {car: {vet: 0.1}}}", {}).find("lm.kinematic_prior.classes.car.vet: unknown key"),
             std::string::npos);
-  EXPECT_NE(error_of("{classes: {car: 0.1}}", {}).find("expected a map {veto: V}"), std::string::npos);
+  EXPECT_NE(error_of("{classes: {car: {weight: -2}}}", {}).find("weight: must be >= 0"), std::string::npos);
+  EXPECT_NE(error_of("{classes: {car: 0.1}}", {}).find("expected a map {veto: V, weight: W}"), std::string::npos);
   EXPECT_NE(error_of("{veto: 0.1}", {{"veto.bus", "0.1"}}).find("--scorer-opt veto.bus: 'bus' is not one of the preset's classes"),
             std::string::npos);
 }

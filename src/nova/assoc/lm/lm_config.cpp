@@ -62,30 +62,37 @@ const ConfigKeys<F>& prior_keys() {
 std::string format_prior(const PriorFusion& f) {
   std::string s;
   for (const auto& k : prior_keys().keys()) s += (s.empty() ? "" : ", ") + k.name + ": " + *k.write(f);
-  if (!f.class_veto.empty()) {
-    std::string c;
-    for (const auto& [label, v] : f.class_veto) {
+  std::map<std::string, std::string> per_class;  // label → "veto: V, weight: W"
+  auto add = [&](const std::map<std::string, double>& m, const char* key) {
+    for (const auto& [label, v] : m) {
       std::ostringstream os;
       os << v;
-      c += (c.empty() ? "" : ", ") + label + ": {veto: " + os.str() + "}";
+      per_class[label] += std::string(per_class[label].empty() ? "" : ", ") + key + ": " + os.str();
     }
+  };
+  add(f.class_veto, "veto");
+  add(f.class_weight, "weight");
+  if (!per_class.empty()) {
+    std::string c;
+    for (const auto& [label, kv] : per_class) c += (c.empty() ? "" : ", ") + label + ": {" + kv + "}";
     s += ", classes: {" + c + "}";
   }
   return "{" + s + "}";
 }
 
-// One class's veto (lm.kinematic_prior.classes.<label>.veto or --scorer-opt veto.<label>=V);
-// `label` must be one of the preset's classes.
-void set_class_veto(const DatasetPreset& preset, const std::string& where, const std::string& label,
-                    const YAML::Node& value, PriorFusion& f) {
+// One class's own value of `key` (veto or weight), from lm.kinematic_prior.classes.<label>.<key>
+// or --scorer-opt <key>.<label>=V; `label` must be one of the preset's classes, the value is
+// checked as the key's own.
+void set_class_value(const DatasetPreset& preset, const std::string& where, const std::string& label,
+                     const std::string& key, const YAML::Node& value, PriorFusion& f) {
   const auto classes = preset.split.classes();
   if (std::find(classes.begin(), classes.end(), label) == classes.end())
     throw Error(where + ": '" + label + "' is not one of the preset's classes");
   PriorFusion one;
   YAML::Node m;
-  m["veto"] = value;
+  m[key] = value;
   prior_keys().apply(m, where, "", one);
-  f.class_veto[label] = one.veto;
+  (key == "veto" ? f.class_veto : f.class_weight)[label] = key == "veto" ? one.veto : one.weight;
 }
 
 }  // namespace
@@ -103,14 +110,14 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
     PriorFusion f;
     prior_keys().apply(kp, path, where, f);  // the table's keys; classes: below
     if (const YAML::Node cls = kp["classes"]; cls && !cls.IsNull()) {
-      if (!cls.IsMap()) throw Error(path + ": " + where + ".classes: expected a map {class: {veto: V}}");
+      if (!cls.IsMap()) throw Error(path + ": " + where + ".classes: expected a map {class: {veto: V, weight: W}}");
       for (const auto& it : cls) {
         const std::string label = it.first.as<std::string>();
         const std::string cw = path + ": " + where + ".classes." + label;
-        if (!it.second.IsMap()) throw Error(cw + ": expected a map {veto: V}");
-        check_known_keys(it.second, path, where + ".classes." + label, {"veto"});
-        if (!it.second["veto"]) throw Error(cw + ": veto: missing");
-        set_class_veto(preset, cw, label, it.second["veto"], f);
+        if (!it.second.IsMap()) throw Error(cw + ": expected a map {veto: V, weight: W}");
+        check_known_keys(it.second, path, where + ".classes." + label, {"veto", "weight"});
+        for (const char* key : {"veto", "weight"})
+          if (it.second[key]) set_class_value(preset, cw, label, key, it.second[key], f);
       }
     }
     c.kinematic_prior = f;
@@ -134,8 +141,9 @@ LmConfig parse_lm_config(const DatasetPreset& preset, const std::map<std::string
       YAML::Node m;
       m[k] = value;
       prior_keys().apply(m, "--scorer-opt", "", *c.kinematic_prior);
-    } else if (k.rfind("veto.", 0) == 0 && c.kinematic_prior) {  // veto.<class>=V: that class's veto
-      set_class_veto(preset, "--scorer-opt " + k, k.substr(5), value, *c.kinematic_prior);
+    } else if ((k.rfind("veto.", 0) == 0 || k.rfind("weight.", 0) == 0) && c.kinematic_prior) {
+      const std::string key = k.substr(0, k.find('.'));  // veto.<class>=V: that class's veto
+      set_class_value(preset, "--scorer-opt " + k, k.substr(key.size() + 1), key, value, *c.kinematic_prior);
     } else {
       throw Error("--scorer-opt " + k + ": unknown lm scorer option");
     }
@@ -149,8 +157,9 @@ std::string lm_config_reference() {
          "| `kinematic_prior` | mapping \\| none | (none) | the LM refines the kinematic scorer on the pairs it accepts "
          "(assoc/prior_fused_scorer.hpp); none = the LM alone (the release) |\n" +
          prior_keys().reference_rows("kinematic_prior.") +
-         "| `kinematic_prior.classes` | {class: {veto: V}} | (none) | a class's own veto in place of `veto` "
-         "(`--scorer-opt veto.<class>=V`; `nova crossval --choose-veto` chooses them out-of-fold) |\n" +
+         "| `kinematic_prior.classes` | {class: {veto: V, weight: W}} | (none) | a class's own veto / weight in place "
+         "of `veto` / `weight` (`--scorer-opt veto.<class>=V`; `nova crossval --choose veto=...` chooses them "
+         "out-of-fold) |\n" +
          "| `tracker` | tracker keys | (none) | overrides of the `tracker:` section for this scorer |\n";
 }
 
