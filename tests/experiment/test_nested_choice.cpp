@@ -66,6 +66,12 @@ std::vector<Sequence> dataset(int n) {
   return out;
 }
 
+std::vector<std::string> names_of(const std::vector<Sequence>& seqs) {
+  std::vector<std::string> v;
+  for (const auto& s : seqs) v.push_back(s.name);
+  return v;
+}
+
 std::string model_of(const std::vector<std::string>& training) {
   std::string m = "trained:";
   for (const auto& t : training) m += t + ",";
@@ -83,9 +89,7 @@ DatasetPreset two_class_preset() {
 TEST(NestedChoice, AFoldsChoiceNeverSeesItsHeldOutSequencesAndEachClassGetsItsBest) {
   const DatasetPreset preset = two_class_preset();
   const auto seqs = dataset(8);
-  std::vector<std::string> all;
-  for (const auto& s : seqs) all.push_back(s.name);
-  const auto folds = assign_folds(all, 4);
+  const auto folds = assign_folds(names_of(seqs), 4);
   const NestedChoice choice{"veto", {"0", "0.04", "0.08"}};
 
   CrossvalHooks outer;
@@ -142,8 +146,7 @@ TEST(NestedChoice, AFoldsChoiceNeverSeesItsHeldOutSequencesAndEachClassGetsItsBe
 TEST(NestedChoice, ALeakingInnerTrainerIsCaught) {
   const DatasetPreset preset = two_class_preset();
   const auto seqs = dataset(6);
-  std::vector<std::string> all;
-  for (const auto& s : seqs) all.push_back(s.name);
+  const std::vector<std::string> all = names_of(seqs);
   const auto folds = assign_folds(all, 3);
   CrossvalHooks leaky;
   leaky.train = [&](int, const std::vector<std::string>&) { return model_of(all); };  // saw everything
