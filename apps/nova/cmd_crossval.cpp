@@ -172,6 +172,12 @@ int run_crossval_cmd(int argc, char** argv) {
       throw nova::Error("--choose chooses a setting of the lm scorer, but --scorers has no lm");
   }
 
+  std::fprintf(stderr, "# nova crossval: preset %s, data %s, %zu sequences in %d folds, scorers %s\n", preset.path.c_str(),
+               args.get("data").c_str(), names.size(), k, join(scorers, ", ").c_str());
+  for (int f = 0; f < k; ++f) std::fprintf(stderr, "#   fold %d: %s\n", f + 1, join(folds[f], " ").c_str());
+  if (!choice.values.empty())
+    std::fprintf(stderr, "# lm's %s chosen per class, nested, among %s\n", choice.option.c_str(), join(choice.values, ", ").c_str());
+
   // One model per training set, trained once and shared by every scorer that needs a model: the
   // outer folds' (OUT/models/fold<k>) and, for --choose, the inner ones trained without two
   // folds (OUT/models/without<a>_<b>; the inner crossvals of outer folds a and b share it).
