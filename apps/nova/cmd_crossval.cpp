@@ -244,13 +244,11 @@ int run_crossval_cmd(int argc, char** argv) {
           std::map<std::string, double> per_class;
           const std::string primary = format_name == "nuscenes" ? "AMOTA" : "sAMOTA";
           for (const auto& [row, m] : report_rows(js)) {
-            std::string lower = row;
-            std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
-            const auto& cls = preset.split.classes();
-            if (std::find(cls.begin(), cls.end(), lower) == cls.end()) continue;  // Base, Novel, All
+            const std::string cls = preset.split.canonical(row);  // the protocol's "Car" → "car"
+            if (!preset.split.is_known(cls)) continue;              // Base, Novel, All
             const auto gt = m.find("GT");
             if (gt != m.end() && !(gt->second > 0)) continue;  // no ground truth here: says nothing
-            if (m.count(primary) && m.count("HOTA")) per_class[lower] = m.at(primary) + m.at("HOTA");
+            if (m.count(primary) && m.count("HOTA")) per_class[cls] = m.at(primary) + m.at("HOTA");
           }
           if (!quiet) {
             std::string line = "  fold " + std::to_string(f + 1) + " choice: " + choice.option + " " + value +

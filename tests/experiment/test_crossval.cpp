@@ -10,6 +10,7 @@
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
 #include "nova/experiment/crossval.hpp"
+#include "trained_on_model.hpp"
 
 using namespace nova;
 
@@ -38,16 +39,8 @@ class LeakProbe : public PairScorer {
 };
 
 ScorerSetup make_probe(const ScorerContext& ctx) {
-  std::set<std::string> seen;
-  const std::string model = ctx.option("model");  // "trained:a,b,c"
-  std::size_t start = model.find(':') + 1;
-  while (start < model.size()) {
-    const std::size_t end = std::min(model.find(',', start), model.size());
-    seen.insert(model.substr(start, end - start));
-    start = end + 1;
-  }
   ScorerSetup s;
-  s.scorer = std::make_unique<LeakProbe>(std::move(seen));
+  s.scorer = std::make_unique<LeakProbe>(nova::testing::sequences_trained_on(ctx.option("model")));
   return s;
 }
 NOVA_REGISTER_SCORER("leak_probe", make_probe);
@@ -117,9 +110,7 @@ TEST(Crossval, AFoldsModelNeverSeesItsHeldOutSequences) {
   std::vector<std::vector<std::string>> trained_on;
   hooks.train = [&](int fold, const std::vector<std::string>& training) {
     trained_on.push_back(training);
-    std::string model = "trained:";
-    for (const auto& t : training) model += t + ",";
-    return model;
+    return nova::testing::model_trained_on(training);
   };
   LeakProbe::tracked.clear();
   const CrossvalRun run = run_crossval(preset, seqs, folds, "leak_probe", {}, hooks);
@@ -136,10 +127,6 @@ TEST(Crossval, AFoldsModelNeverSeesItsHeldOutSequences) {
 
   // The control: a trainer that uses every sequence plants a leak, and the probe catches it.
   CrossvalHooks leaky;
-  leaky.train = [&](int, const std::vector<std::string>&) {
-    std::string model = "trained:";
-    for (const auto& s : seqs) model += s.name + ",";
-    return model;
-  };
+  leaky.train = [&](int, const std::vector<std::string>&) { return nova::testing::model_trained_on(names(7)); };
   EXPECT_THROW(run_crossval(preset, seqs, folds, "leak_probe", {}, leaky), Error);
 }

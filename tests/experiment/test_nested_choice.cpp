@@ -11,6 +11,7 @@
 #include "nova/assoc/scorer_registry.hpp"
 #include "nova/core/error.hpp"
 #include "nova/experiment/nested_choice.hpp"
+#include "trained_on_model.hpp"
 
 using namespace nova;
 
@@ -39,15 +40,8 @@ class ChoiceProbe : public PairScorer {
 
 ScorerSetup make_choice_probe(const ScorerContext& ctx) {
   ProbeLog::built.push_back(ctx.options);
-  std::set<std::string> seen;
-  const std::string model = ctx.option("model");
-  for (std::size_t start = model.find(':') + 1; start < model.size();) {
-    const std::size_t end = std::min(model.find(',', start), model.size());
-    seen.insert(model.substr(start, end - start));
-    start = end + 1;
-  }
   ScorerSetup s;
-  s.scorer = std::make_unique<ChoiceProbe>(std::move(seen));
+  s.scorer = std::make_unique<ChoiceProbe>(nova::testing::sequences_trained_on(ctx.option("model")));
   return s;
 }
 NOVA_REGISTER_SCORER("choice_probe", make_choice_probe);
@@ -72,12 +66,6 @@ std::vector<std::string> names_of(const std::vector<Sequence>& seqs) {
   return v;
 }
 
-std::string model_of(const std::vector<std::string>& training) {
-  std::string m = "trained:";
-  for (const auto& t : training) m += t + ",";
-  return m;
-}
-
 DatasetPreset two_class_preset() {
   DatasetPreset p;
   p.split = ClassSplit({"car", "pedestrian"}, {}, {"car"}, {"pedestrian"});
@@ -93,7 +81,7 @@ TEST(NestedChoice, AFoldsChoiceNeverSeesItsHeldOutSequencesAndEachClassGetsItsBe
   const NestedChoice choice{"veto", {"0", "0.04", "0.08"}};
 
   CrossvalHooks outer;
-  outer.train = [](int, const std::vector<std::string>& training) { return model_of(training); };
+  outer.train = [](int, const std::vector<std::string>& training) { return nova::testing::model_trained_on(training); };
   std::map<int, std::vector<std::string>> scored_on;  // outer fold → sequences the inner scorer saw
   outer.choose = [&](int f, const std::vector<std::string>& training) {
     std::vector<std::vector<std::string>> inner;
@@ -103,7 +91,7 @@ TEST(NestedChoice, AFoldsChoiceNeverSeesItsHeldOutSequencesAndEachClassGetsItsBe
     for (const auto& s : seqs)
       if (std::count(training.begin(), training.end(), s.name)) subset.push_back(s);
     CrossvalHooks ih;
-    ih.train = [](int, const std::vector<std::string>& t) { return model_of(t); };
+    ih.train = [](int, const std::vector<std::string>& t) { return nova::testing::model_trained_on(t); };
     auto score = [&](const std::vector<SequenceResult>& results, const std::vector<std::string>& names,
                      const std::string& value) {
       for (const auto& r : results)  // the planted artefact: the outer held-out fold must not appear
@@ -149,7 +137,7 @@ TEST(NestedChoice, ALeakingInnerTrainerIsCaught) {
   const std::vector<std::string> all = names_of(seqs);
   const auto folds = assign_folds(all, 3);
   CrossvalHooks leaky;
-  leaky.train = [&](int, const std::vector<std::string>&) { return model_of(all); };  // saw everything
+  leaky.train = [&](int, const std::vector<std::string>&) { return nova::testing::model_trained_on(all); };  // saw everything
   auto score = [](const std::vector<SequenceResult>&, const std::vector<std::string>&, const std::string&) {
     return std::map<std::string, double>{};
   };
@@ -158,7 +146,7 @@ TEST(NestedChoice, ALeakingInnerTrainerIsCaught) {
   EXPECT_THROW(choose_per_class(preset, seqs, folds, "choice_probe", {}, CrossvalHooks{}, NestedChoice{"veto", {}}, score),
                Error);
   CrossvalHooks fair;
-  fair.train = [](int, const std::vector<std::string>& t) { return model_of(t); };
+  fair.train = [](int, const std::vector<std::string>& t) { return nova::testing::model_trained_on(t); };
   const ClassChoice c = choose_per_class(preset, seqs, folds, "choice_probe", {}, fair, NestedChoice{"veto", {"0.1", "0.2"}}, score);
   EXPECT_EQ(c.options, (std::map<std::string, std::string>{{"veto.car", "0.1"}, {"veto.pedestrian", "0.1"}}));
 }

@@ -1,6 +1,5 @@
 #include "nova/assoc/lm/lm_config.hpp"
 
-#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -64,11 +63,8 @@ std::string format_prior(const PriorFusion& f) {
   for (const auto& k : prior_keys().keys()) s += (s.empty() ? "" : ", ") + k.name + ": " + *k.write(f);
   std::map<std::string, std::string> per_class;  // label → "veto: V, weight: W"
   auto add = [&](const std::map<std::string, double>& m, const char* key) {
-    for (const auto& [label, v] : m) {
-      std::ostringstream os;
-      os << v;
-      per_class[label] += std::string(per_class[label].empty() ? "" : ", ") + key + ": " + os.str();
-    }
+    for (const auto& [label, v] : m)
+      per_class[label] += std::string(per_class[label].empty() ? "" : ", ") + key + ": " + format_config_number(v);
   };
   add(f.class_veto, "veto");
   add(f.class_weight, "weight");
@@ -85,9 +81,7 @@ std::string format_prior(const PriorFusion& f) {
 // checked as the key's own.
 void set_class_value(const DatasetPreset& preset, const std::string& where, const std::string& label,
                      const std::string& key, const YAML::Node& value, PriorFusion& f) {
-  const auto classes = preset.split.classes();
-  if (std::find(classes.begin(), classes.end(), label) == classes.end())
-    throw Error(where + ": '" + label + "' is not one of the preset's classes");
+  if (!preset.split.is_known(label)) throw Error(where + ": '" + label + "' is not one of the preset's classes");
   PriorFusion one;
   YAML::Node m;
   m[key] = value;
